@@ -1,24 +1,33 @@
 //! Damped least squares with adaptive damping (Levenberg–Marquardt; Wampler 1986,
-//! Nakamura & Hanafusa 1986, Buss 2004): dq = Jᵀ(JJᵀ + λI)⁻¹e. A step is accepted only if
-//! the cost ½‖e‖² falls; then λ shrinks ×0.1 (towards Gauss–Newton, quadratic convergence),
-//! otherwise λ grows ×10 and the step is solved again (towards short gradient steps), so the
-//! method descends and never blows up at singularities.
+//! Nakamura & Hanafusa 1986, Buss 2004): dq = Jᵀ(JJᵀ + λI)⁻¹e, bounded by the joint limits
+//! ([`bounded_step`]). λ is relative to the mean diagonal of JJᵀ, so the schedule does not
+//! depend on the arm's size. A step is accepted only if the cost ½‖e‖² falls; then λ shrinks
+//! ×0.1 (towards Gauss–Newton, quadratic convergence), otherwise λ grows ×10 and the step is
+//! solved again (towards short gradient steps), so the method descends and never blows up at
+//! singularities.
 
-use super::{damped_step, newton::{nullspace_target, use_nullspace}, Ctx, Residual, Step};
+use super::{bounded_step, Ctx, Residual, Step};
 
+/// Relative λ at the start of each attempt.
+pub(crate) const INITIAL_DAMPING: f64 = 1e-3;
 const LAMBDA_MIN: f64 = 1e-12;
-const LAMBDA_MAX: f64 = 1e8;
+/// Relative λ past which no step descends: a stationary point, restart.
+const LAMBDA_MAX: f64 = 1e6;
+
+/// The mean diagonal of J W Jᵀ over the task rows (m² or 1), the unit of λ.
+fn scale(ctx: &Ctx) -> f64 {
+    let mut s = 0.0;
+    for (i, v) in ctx.data.jacobian.as_slice().iter().enumerate() {
+        s += ctx.w[i % 6] * v * v;
+    }
+    (s / ctx.m as f64).max(f64::MIN_POSITIVE)
+}
 
 /// One accepted LM step from `ctx.b.q`, or `Stalled` when λ runs past its ceiling.
 pub(crate) fn step(ctx: &mut Ctx, r: &Residual) -> Step {
-    nullspace_target(ctx);
-    let mut use_z = use_nullspace(ctx, r);
+    let unit = scale(ctx);
     while ctx.lambda <= LAMBDA_MAX {
-        let z = if use_z { Some(&ctx.b.z) } else { None };
-        if damped_step(&ctx.data.jacobian, &ctx.w, ctx.m, &r.e, ctx.lambda, &mut ctx.b.dq, z) {
-            for i in 0..ctx.b.q.len() {
-                ctx.b.trial[i] = ctx.b.q[i] + ctx.b.dq[i];
-            }
+        if bounded_step(ctx, &r.e, ctx.lambda * unit, false) {
             let trial = ctx.evaluate_trial();
             if trial.cost < r.cost {
                 if ctx.trial_distance() < 1e-15 {
@@ -29,8 +38,6 @@ pub(crate) fn step(ctx: &mut Ctx, r: &Residual) -> Step {
                 return Step::Moved;
             }
         }
-        // a rejected step is retried with more damping and without the secondary objective
-        use_z = false;
         ctx.lambda *= 10.0;
     }
     Step::Stalled

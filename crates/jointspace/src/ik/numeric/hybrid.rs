@@ -10,9 +10,6 @@ const NEAR: f64 = 0.5;
 /// One hybrid step from `ctx.b.q`.
 pub(crate) fn step(ctx: &mut Ctx, r: &Residual) -> Step {
     if r.e.norm() < NEAR && newton_direction(ctx, r) {
-        for i in 0..ctx.b.q.len() {
-            ctx.b.trial[i] = ctx.b.q[i] + ctx.b.dq[i];
-        }
         let trial = ctx.evaluate_trial();
         if trial.cost < r.cost && ctx.trial_distance() > 1e-15 {
             ctx.accept();

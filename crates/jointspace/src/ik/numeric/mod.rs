@@ -4,17 +4,25 @@
 //! ([`dls`]), and the hybrid of gradient far away and Newton near ([`hybrid`]).
 //!
 //! All share one loop ([`solve`]): the task error e = [p_T − p; log(R_T Rᵀ)] (world axes, rows
-//! masked by the options), a step, the projection of q into the joint limits (with 2π shifts
-//! for revolute joints), stop on a small error (success), a small joint step or the iteration
-//! limit, then a restart from a random q inside the limits (deterministic seed). No allocation
-//! per iteration: every vector lives in [`Buffers`] inside [`crate::Data`].
+//! masked by the options), a step that keeps q inside the joint limits (Newton and LM lock the
+//! joints that would leave their range and solve again over the others, [`bounded_step`];
+//! revolute joints take 2π shifts where they fit), stop on a small error (success), a small
+//! joint step or the iteration limit, then a restart from a random q inside the limits
+//! (deterministic seed). A redundant solution is finally moved towards q0 in the null space
+//! ([`nullspace`]). No allocation per iteration: every vector lives in [`Buffers`] inside
+//! [`crate::Data`].
 
 pub mod dls;
 pub mod gradient;
 pub mod hybrid;
+mod limits;
 pub mod newton;
+mod nullspace;
+mod step;
 
-use nalgebra::{DVector, Matrix6, Matrix6xX, Vector3, Vector6};
+use nalgebra::{DVector, Vector3, Vector6};
+
+pub(crate) use step::bounded_step;
 
 use super::{IkMethod, IkOptions, IkReport, Reason};
 use crate::data::Data;
@@ -32,11 +40,16 @@ pub struct Buffers {
     pub(crate) dq: DVector<f64>,
     pub(crate) z: DVector<f64>,
     pub(crate) reference: DVector<f64>,
+    /// Column weights of the bounded step: 1 free, 0 locked at a limit.
+    pub(crate) cols: DVector<f64>,
+    /// The best valid q of the null-space polish.
+    pub(crate) best: DVector<f64>,
 }
 
 impl Buffers {
     pub(crate) fn new(n: usize) -> Self {
-        Buffers { q: DVector::zeros(n), trial: DVector::zeros(n), dq: DVector::zeros(n), z: DVector::zeros(n), reference: DVector::zeros(n) }
+        let v = || DVector::zeros(n);
+        Buffers { q: v(), trial: v(), dq: v(), z: v(), reference: v(), cols: v(), best: v() }
     }
 }
 
@@ -71,13 +84,9 @@ pub(crate) struct Ctx<'a> {
     pub w: [f64; 6],
     /// Active task rows m.
     pub m: usize,
-    pub nullspace_gain: f64,
     pub b: Buffers,
-    /// LM damping, carried between iterations.
+    /// LM damping state, carried between iterations.
     pub lambda: f64,
-    /// Whether trial points are projected into the limits (else only the converged q is
-    /// checked, after 2π shifts).
-    pub project: bool,
 }
 
 /// What a step did.
@@ -89,11 +98,10 @@ pub(crate) enum Step {
 }
 
 impl Ctx<'_> {
-    /// FK at `b.trial` projected into the limits, and its residual.
+    /// FK at `b.trial` projected into the limits (a no-op after [`bounded_step`]), and its
+    /// residual.
     pub fn evaluate_trial(&mut self) -> Residual {
-        if self.project {
-            project_into_limits(self.model, self.b.trial.as_mut_slice());
-        }
+        limits::project_into_limits(self.model, self.b.trial.as_mut_slice());
         forward_kinematics_unchecked(self.model, self.data, self.b.trial.as_slice());
         residual(self.target, &self.data.tool_pose, &self.w)
     }
@@ -105,7 +113,9 @@ impl Ctx<'_> {
         // q has length n and finite entries (projected), so this cannot fail.
         let _ = jacobian(self.model, self.data, q.as_slice(), ReferenceFrame::Aligned);
         self.b.q = q;
-        residual(self.target, &self.data.tool_pose, &self.w)
+        let r = residual(self.target, &self.data.tool_pose, &self.w);
+        self.orientation_rows(&r);
+        r
     }
 
     /// [`Ctx::linearize`] when the FK buffers already hold `b.q` (just after an accepted trial):
@@ -122,7 +132,34 @@ impl Ctx<'_> {
             self.data.jacobian.fixed_view_mut::<3, 1>(0, k).copy_from(&v);
             self.data.jacobian.fixed_view_mut::<3, 1>(3, k).copy_from(&w);
         }
-        residual(self.target, &self.data.tool_pose, &self.w)
+        let r = residual(self.target, &self.data.tool_pose, &self.w);
+        self.orientation_rows(&r);
+        r
+    }
+
+    /// Turns the angular rows J_ω of the Jacobian into the exact derivative of the orientation
+    /// error φ = log(R_T Rᵀ): a motion δ = J_ω dq (world axes) changes it by
+    /// −J_r⁻¹(φ) δ (the inverse right Jacobian of SO(3), Barfoot "State Estimation for
+    /// Robotics" §7.1.3), J_r⁻¹(φ) = I + ½[φ]× + (1/θ² − cot(θ/2)/(2θ)) [φ]×², θ = ‖φ‖. With it
+    /// the steps converge quadratically on the orientation too. Only for a task with all three
+    /// orientation rows (a partial mask keeps J_ω).
+    fn orientation_rows(&mut self, r: &Residual) {
+        if !(self.w[3] != 0.0 && self.w[4] != 0.0 && self.w[5] != 0.0) {
+            return;
+        }
+        let phi = Vector3::new(r.e[3], r.e[4], r.e[5]);
+        let theta = phi.norm();
+        if theta < 1e-8 {
+            return; // J_r⁻¹ = I + O(θ): below the tolerances' reach
+        }
+        // 1/θ² − cot(θ/2)/(2θ), = 1/12 + θ²/720 + … for small θ (cancellation below 1e-3)
+        let c = if theta < 1e-3 { 1.0 / 12.0 + theta * theta / 720.0 } else { 1.0 / (theta * theta) - 1.0 / (2.0 * theta * (0.5 * theta).tan()) };
+        let k = crate::spatial::skew(&phi);
+        let m = nalgebra::Matrix3::identity() + k * 0.5 + k * k * c;
+        for col in 0..self.model.dof() {
+            let w: Vector3<f64> = self.data.jacobian.fixed_view::<3, 1>(3, col).into_owned();
+            self.data.jacobian.fixed_view_mut::<3, 1>(3, col).copy_from(&(m * w));
+        }
     }
 
     /// ‖trial − q‖ (after the projection into the limits).
@@ -133,145 +170,6 @@ impl Ctx<'_> {
     /// Accepts `b.trial` as the new q.
     pub fn accept(&mut self) {
         std::mem::swap(&mut self.b.q, &mut self.b.trial);
-    }
-}
-
-/// Solves the damped normal equations for the step dq into `dq`:
-/// dq = Jᵀ(J Jᵀ + λI)⁻¹ e when n ≥ m (the minimum-norm step, J⁺e at λ = 0), else
-/// dq = (JᵀJ + λI)⁻¹ Jᵀ e (least squares). Rows of J and e are weighted by `w`. Adds the
-/// null-space motion (I − J⁺J) z when n > m and `z` is given. Returns false if singular.
-pub(crate) fn damped_step(j: &Matrix6xX<f64>, w: &[f64; 6], m: usize, e: &Vector6<f64>, lambda: f64, dq: &mut DVector<f64>, z: Option<&DVector<f64>>) -> bool {
-    let n = j.ncols();
-    if n >= m {
-        let mut a = Matrix6::<f64>::zeros();
-        for r in 0..6 {
-            for c in r..6 {
-                let mut s = 0.0;
-                if w[r] != 0.0 && w[c] != 0.0 {
-                    for k in 0..n {
-                        s += j[(r, k)] * j[(c, k)];
-                    }
-                    s *= w[r] * w[c];
-                }
-                a[(r, c)] = s;
-                a[(c, r)] = s;
-            }
-            a[(r, r)] += if w[r] == 0.0 { 1.0 } else { lambda };
-        }
-        let Some(chol) = a.cholesky() else { return false };
-        let y = chol.solve(e); // e is already weighted
-        for k in 0..n {
-            let mut s = 0.0;
-            for r in 0..6 {
-                s += w[r] * j[(r, k)] * y[r];
-            }
-            dq[k] = s;
-        }
-        if let (Some(z), true) = (z, n > m) {
-            // (I − J⁺J) z = z − Jᵀ (JJᵀ + λI)⁻¹ J z
-            let mut jz = Vector6::zeros();
-            for r in 0..6 {
-                let mut s = 0.0;
-                for k in 0..n {
-                    s += j[(r, k)] * z[k];
-                }
-                jz[r] = w[r] * s;
-            }
-            let y = chol.solve(&jz);
-            for k in 0..n {
-                let mut s = 0.0;
-                for r in 0..6 {
-                    s += w[r] * j[(r, k)] * y[r];
-                }
-                dq[k] += z[k] - s;
-            }
-        }
-        true
-    } else {
-        // n < m ≤ 6: the n×n normal equations, padded to 6×6.
-        let mut a = Matrix6::<f64>::identity();
-        let mut rhs = Vector6::zeros();
-        for p in 0..n {
-            for c in 0..n {
-                let mut s = 0.0;
-                for r in 0..6 {
-                    s += w[r] * w[r] * j[(r, p)] * j[(r, c)];
-                }
-                a[(p, c)] = s;
-            }
-            a[(p, p)] += lambda;
-            let mut s = 0.0;
-            for r in 0..6 {
-                s += w[r] * j[(r, p)] * e[r];
-            }
-            rhs[p] = s;
-        }
-        let Some(chol) = a.cholesky() else { return false };
-        let x = chol.solve(&rhs);
-        for k in 0..n {
-            dq[k] = x[k];
-        }
-        true
-    }
-}
-
-/// Moves every joint value into its limits: a revolute joint first by a multiple of 2π (the
-/// shift nearest its current value), otherwise each joint is clamped.
-pub(crate) fn project_into_limits(model: &Model, q: &mut [f64]) {
-    for (v, j) in q.iter_mut().zip(model.joints()) {
-        let (l, u) = (j.limits.lower, j.limits.upper);
-        if *v >= l && *v <= u {
-            continue;
-        }
-        if j.kind == JointKind::Revolute {
-            let tau = std::f64::consts::TAU;
-            let target = v.clamp(l, u);
-            let shifted = *v + ((target - *v) / tau).round() * tau;
-            if shifted >= l && shifted <= u {
-                *v = shifted;
-                continue;
-            }
-        }
-        *v = v.clamp(l, u);
-    }
-}
-
-/// Whether `q` is inside the limits after moving revolute joints by multiples of 2π
-/// (done in place; the pose does not change).
-fn inside(model: &Model, q: &mut [f64]) -> bool {
-    let tau = std::f64::consts::TAU;
-    q.iter_mut().zip(model.joints()).all(|(v, j)| {
-        let (l, u) = (j.limits.lower, j.limits.upper);
-        if *v >= l && *v <= u {
-            return true;
-        }
-        if j.kind != JointKind::Revolute || !v.is_finite() {
-            return false;
-        }
-        let shifted = *v + ((l - *v) / tau).ceil() * tau; // the lowest shift ≥ l
-        if shifted <= u {
-            *v = shifted;
-            return true;
-        }
-        false
-    })
-}
-
-/// The sampling interval of joint j for random restarts: its limits, or [−π, π] (revolute)
-/// and [−1, 1] m (prismatic) where a limit is infinite.
-fn sample_range(model: &Model, j: usize) -> (f64, f64) {
-    let joint = &model.joints()[j];
-    let span = if joint.kind == JointKind::Revolute { std::f64::consts::PI } else { 1.0 };
-    let l = if joint.limits.lower.is_finite() { joint.limits.lower } else { -span.max(-joint.limits.upper) };
-    let u = if joint.limits.upper.is_finite() { joint.limits.upper } else { span.max(l + 2.0 * span) };
-    (l.max(-1e3), u.min(1e3).max(l))
-}
-
-/// The joint centre of each joint (the null-space objective without a q0).
-pub(crate) fn centres(model: &Model, out: &mut [f64]) {
-    for (j, v) in out.iter_mut().enumerate() {
-        let (l, u) = sample_range(model, j);
-        *v = 0.5 * (l + u);
     }
 }
 
@@ -294,9 +192,16 @@ impl Rng {
     }
 }
 
+/// Iterations over which LM must make progress ([`STAGNATION_RATIO`]) before a restart.
+const STAGNATION_WINDOW: usize = 3;
+/// Largest error ratio over [`STAGNATION_WINDOW`] iterations that still counts as progress.
+const STAGNATION_RATIO: f64 = 0.95;
+
 /// Runs `method` on `target` from `q0` (or q = 0 projected into the limits), restarting from
-/// random joint vectors inside the limits; writes the final q into `q_out` (the best one seen
-/// if none converged). `q0` and `q_out` have length n (checked by the caller).
+/// random joint vectors inside the limits; every iterate stays inside the limits. A converged
+/// redundant solution is then moved towards `q0` (or the joint centres) in the null space
+/// ([`nullspace::polish`]). Writes the final q into `q_out` (the best one seen if none
+/// converged). `q0` and `q_out` have length n (checked by the caller).
 pub(crate) fn solve(model: &Model, data: &mut Data, target: &Pose, q0: Option<&[f64]>, opts: &IkOptions, method: IkMethod, q_out: &mut [f64]) -> IkReport {
     let n = model.dof();
     let mut w = [0.0; 6];
@@ -310,17 +215,20 @@ pub(crate) fn solve(model: &Model, data: &mut Data, target: &Pose, q0: Option<&[
     }
     match q0 {
         Some(q0) => b.reference.copy_from_slice(q0),
-        None => centres(model, b.reference.as_mut_slice()),
+        None => limits::centres(model, b.reference.as_mut_slice()),
     }
+    limits::project_into_limits(model, b.reference.as_mut_slice());
     let reach = data.ik.reach;
     // every joint moves the tool (a serial chain), so Jacobian columns need no support test
     let serial = model.joints().iter().enumerate().all(|(i, j)| j.parent == i.checked_sub(1));
-    let mut ctx = Ctx { model, data, target, w, m, nullspace_gain: opts.nullspace_gain, b, lambda: 0.0, project: false };
+    let mut ctx = Ctx { model, data, target, w, m, b, lambda: 0.0 };
     let max_iterations = opts.max_iterations.unwrap_or(match method {
         IkMethod::Gradient => 2000,
         IkMethod::Hybrid => 200,
         _ => 30,
     });
+    let lm = !matches!(method, IkMethod::Newton | IkMethod::Gradient | IkMethod::Hybrid);
+    let converged = |r: &Residual| r.position <= opts.tol_position && r.orientation <= opts.tol_orientation;
 
     // A target farther from the first joint than the arm's reach: say so at once.
     if opts.mask[0] && opts.mask[1] && opts.mask[2] {
@@ -330,7 +238,7 @@ pub(crate) fn solve(model: &Model, data: &mut Data, target: &Pose, q0: Option<&[
                 Some(q0) => q_out.copy_from_slice(q0),
                 None => q_out.fill(0.0),
             }
-            project_into_limits(model, q_out);
+            limits::project_into_limits(model, q_out);
             forward_kinematics_unchecked(model, ctx.data, q_out);
             let r = residual(target, &ctx.data.tool_pose, &w);
             ctx.data.ik.buffers = ctx.b;
@@ -343,7 +251,7 @@ pub(crate) fn solve(model: &Model, data: &mut Data, target: &Pose, q0: Option<&[
     let mut best_r = None;
     let mut iterations = 0;
     let mut report = None;
-    'attempts: for attempt in 0..=opts.max_restarts {
+    for attempt in 0..=opts.max_restarts {
         if attempt == 0 {
             match q0 {
                 Some(q0) => ctx.b.q.copy_from_slice(q0),
@@ -351,34 +259,26 @@ pub(crate) fn solve(model: &Model, data: &mut Data, target: &Pose, q0: Option<&[
             }
         } else {
             for j in 0..n {
-                let (l, u) = sample_range(model, j);
+                let (l, u) = limits::sample_range(model, j);
                 ctx.b.q[j] = l + (u - l) * rng.uniform();
             }
         }
-        project_into_limits(model, ctx.b.q.as_mut_slice());
-        // Starts alternate: free iterations then a limit check (fast, usually inside after 2π
-        // shifts), and iterations projected into the limits (for targets whose free solution
-        // lies outside them).
-        ctx.project = attempt % 2 == 1;
-        ctx.lambda = 1e-3;
+        limits::project_into_limits(model, ctx.b.q.as_mut_slice());
+        ctx.lambda = dls::INITIAL_DAMPING;
         let mut r = ctx.linearize();
-        for _ in 0..max_iterations {
-            if r.position <= opts.tol_position && r.orientation <= opts.tol_orientation {
-                if inside(model, ctx.b.q.as_mut_slice()) {
-                    q_out.copy_from_slice(ctx.b.q.as_slice());
-                    report = Some(IkReport { success: true, iterations, restarts: attempt, position_error: r.position, orientation_error: r.orientation, reason: Reason::Converged, singular: false });
-                    break 'attempts;
-                }
-                if ctx.project || m >= n {
-                    break; // converged outside the limits: restart
-                }
-                // A redundant arm converged outside its limits: clamp into them and let the
-                // projected iterations use the spare joints to recover the task.
-                ctx.project = true;
-                project_into_limits(model, ctx.b.q.as_mut_slice());
-                r = ctx.linearize();
-                continue;
+        let mut recent = [f64::INFINITY; STAGNATION_WINDOW];
+        for i in 0..max_iterations {
+            if converged(&r) {
+                break;
             }
+            // LM descends monotonically; an attempt whose error falls by less than 5 % over
+            // three iterations sits in a local minimum (typically against a limit) and could
+            // not reach the tolerance within the iteration limit anyway: restart at once.
+            let norm = (2.0 * r.cost).sqrt();
+            if lm && norm > STAGNATION_RATIO * recent[i % STAGNATION_WINDOW] {
+                break;
+            }
+            recent[i % STAGNATION_WINDOW] = norm;
             iterations += 1;
             let step = match method {
                 IkMethod::Newton => newton::step(&mut ctx, &r),
@@ -392,7 +292,10 @@ pub(crate) fn solve(model: &Model, data: &mut Data, target: &Pose, q0: Option<&[
                 Step::Stalled => break,
             }
         }
-        if r.position <= opts.tol_position && r.orientation <= opts.tol_orientation && inside(model, ctx.b.q.as_mut_slice()) {
+        if converged(&r) && limits::inside(model, ctx.b.q.as_mut_slice()) {
+            if m < n && opts.nullspace_gain > 0.0 {
+                r = nullspace::polish(&mut ctx, r, opts, serial, &mut iterations);
+            }
             q_out.copy_from_slice(ctx.b.q.as_slice());
             report = Some(IkReport { success: true, iterations, restarts: attempt, position_error: r.position, orientation_error: r.orientation, reason: Reason::Converged, singular: false });
             break;
@@ -435,4 +338,37 @@ pub(crate) fn reach(model: &Model) -> (Vector3<f64>, f64) {
     }
     total += ((x * model.tip_from_joint()).translation.vector - last).norm();
     (origin.unwrap_or_else(Vector3::zeros), total)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::forward_kinematics;
+    use crate::model::zoo;
+
+    /// The linearisation is the derivative of the residual: e(q + h d) = e(q) − h J d + O(h²),
+    /// checked by central differences, with a large orientation error (θ ≈ 2.5 rad) so that the
+    /// J_r⁻¹ correction of the angular rows matters.
+    #[test]
+    fn linearization_is_the_derivative_of_the_residual() {
+        let model = zoo::panda().unwrap();
+        let mut data = Data::new(&model);
+        forward_kinematics(&model, &mut data, &[1.2, -0.3, 2.0, -2.0, 1.0, 2.5, -1.5]).unwrap();
+        let target = data.tool_pose;
+        let q = [0.1, 0.2, 0.3, -1.0, 0.5, 1.0, 0.7];
+        let d = [0.3, -0.2, 0.5, 0.1, -0.4, 0.2, 0.6];
+        let mut ctx = Ctx { model: &model, data: &mut data, target: &target, w: [1.0; 6], m: 6, b: Buffers::new(7), lambda: 0.0 };
+        ctx.b.q.copy_from_slice(&q);
+        let r = ctx.linearize();
+        assert!(r.orientation > 1.0, "the test needs a large orientation error, got {}", r.orientation);
+        let jd = &ctx.data.jacobian * DVector::from_row_slice(&d);
+        let h = 1e-6;
+        let mut at = |s: f64| {
+            let qs: Vec<f64> = q.iter().zip(&d).map(|(a, b)| a + s * b).collect();
+            forward_kinematics(&model, ctx.data, &qs).unwrap();
+            residual(&target, &ctx.data.tool_pose, &[1.0; 6]).e
+        };
+        let numeric = (at(h) - at(-h)) / (2.0 * h);
+        assert!((numeric + jd).norm() < 1e-7 * jd.norm(), "de/ds = {numeric:?}, −J d = {:?}", -jd);
+    }
 }

@@ -1,0 +1,60 @@
+//! Redundancy resolution after convergence (n > m): among the solutions of the task, the one
+//! locally nearest the reference q_r (q0, or the joint centres without one), i.e. the minimum
+//! of ½‖q − q_r‖² subject to e(q) = 0. Each polish iteration is the Gauss–Newton step of that
+//! constrained problem, dq = J⁺e + (I − J⁺J) k (q_r − q) (the task correction plus the motion
+//! towards q_r in the null space of J; Liégeois 1977, Siciliano et al. "Robotics" §3.5.1),
+//! bounded by the joint limits. At its fixed point the null-space projection of q − q_r vanishes.
+//! Only iterates that meet the tolerances count; the nearest of them is returned, so the
+//! polish can never cost a solution.
+
+use super::{bounded_step, Ctx, Residual};
+use crate::ik::IkOptions;
+
+/// Most polish iterations after convergence.
+const MAX_ITERATIONS: usize = 8;
+
+/// Joint-space step norm below which the polish has converged.
+const STEP_TOL: f64 = 1e-10;
+
+/// Moves the converged `ctx.b.q` (residual `r`) towards `ctx.b.reference` in the null space;
+/// returns the residual of the q left in `ctx.b.q` (the nearest iterate that still meets the
+/// tolerances, never farther than the start). Counts its iterations into `iterations`.
+pub(crate) fn polish(ctx: &mut Ctx, r: Residual, opts: &IkOptions, serial: bool, iterations: &mut usize) -> Residual {
+    let converged = |r: &Residual| r.position <= opts.tol_position && r.orientation <= opts.tol_orientation;
+    let gain = opts.nullspace_gain.min(1.0);
+    ctx.b.best.copy_from(&ctx.b.q);
+    let mut best_r = r;
+    let mut best_d = distance2(ctx);
+    let mut r = r;
+    for _ in 0..MAX_ITERATIONS {
+        for i in 0..ctx.b.z.len() {
+            ctx.b.z[i] = gain * (ctx.b.reference[i] - ctx.b.q[i]);
+        }
+        if !(bounded_step(ctx, &r.e, 0.0, true) || bounded_step(ctx, &r.e, 1e-12, true)) {
+            break;
+        }
+        let step = ctx.b.dq.norm();
+        if !step.is_finite() || step < STEP_TOL {
+            break;
+        }
+        ctx.evaluate_trial();
+        ctx.accept();
+        *iterations += 1;
+        r = if serial { ctx.linearize_at_current_frames() } else { ctx.linearize() };
+        if converged(&r) {
+            let d = distance2(ctx);
+            if d < best_d {
+                best_d = d;
+                best_r = r;
+                ctx.b.best.copy_from(&ctx.b.q);
+            }
+        }
+    }
+    ctx.b.q.copy_from(&ctx.b.best);
+    best_r
+}
+
+/// ‖q − q_r‖².
+fn distance2(ctx: &Ctx) -> f64 {
+    ctx.b.q.iter().zip(ctx.b.reference.iter()).map(|(a, b)| (a - b) * (a - b)).sum()
+}
