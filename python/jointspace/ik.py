@@ -45,7 +45,8 @@ class IKSolution:
     @property
     def q(self) -> np.ndarray:
         """Joint values (n,) or (..., n), rad or m (the best found when unsuccessful)."""
-        return self._rows[..., : self._n]
+        rows = self._rows
+        return rows[: self._n] if rows.ndim == 1 else rows[..., : self._n]
 
     @property
     def success(self) -> Union[bool, np.ndarray]:

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any, Mapping, Optional, Sequence
 import numpy as np
 
 from . import _core
+from . import ik as _ik
 
 if TYPE_CHECKING:
     from .ik import IKSolution, IKSolutions
@@ -247,7 +248,7 @@ class Robot(_core.Model):
         max_restarts: int = 100,
         seed: int = 0,
         mask: Any = None,
-        nullspace_gain: float = 0.0,
+        nullspace_gain: float = 1.0,
     ) -> "IKSolution":
         """Inverse kinematics for the world tool pose ``T`` (4, 4), or a batch (..., 4, 4)
         solved in parallel in Rust.
@@ -259,26 +260,31 @@ class Robot(_core.Model):
         from random joint vectors inside the limits (``seed`` makes them reproducible).
         ``tol``: position tolerance (m); ``tol_orientation`` (rad, default ``tol``). ``mask``:
         ``"position"`` for a position-only task, or six booleans [x, y, z, wx, wy, wz].
-        ``nullspace_gain`` (> 0, e.g. 0.1): redundant arms also move towards ``q0`` (or the
-        joint centres) in the null space; off by default (it slows convergence).
+        ``nullspace_gain``: redundant arms (n > task rows), once converged, move towards ``q0``
+        (or the joint centres) in the null space of J to the solution locally nearest it, the
+        task kept within tolerance; the fraction of the null-space step per iteration, 1
+        (default) full steps, 0 off.
         ``q0``: (n,) or (..., n) matching the batch. Returns an :class:`IKSolution`;
         ``success`` is true only for residuals under tolerance with q inside the limits.
         """
-        from .ik import IKSolution, mask_argument
-
         T = np.asarray(T, dtype=np.float64)
-        if T.ndim < 2 or T.shape[-2:] != (4, 4):
-            from .exceptions import ShapeError
+        if T.shape == (4, 4):  # one pose: the lean path
+            flat = T.reshape(16)
+            if q0 is not None:
+                q0 = np.asarray(q0, dtype=np.float64)
+        else:
+            if T.ndim < 2 or T.shape[-2:] != (4, 4):
+                from .exceptions import ShapeError
 
-            raise ShapeError(f"T has shape {T.shape}, expected (4, 4) or (..., 4, 4)")
-        flat = T.reshape(T.shape[:-2] + (16,))
-        if q0 is not None:
-            q0 = np.asarray(q0, dtype=np.float64)
-            if q0.shape[:-1] != flat.shape[:-1]:
-                q0 = np.broadcast_to(q0, flat.shape[:-1] + q0.shape[-1:])
+                raise ShapeError(f"T has shape {T.shape}, expected (4, 4) or (..., 4, 4)")
+            flat = T.reshape(T.shape[:-2] + (16,))
+            if q0 is not None:
+                q0 = np.asarray(q0, dtype=np.float64)
+                if q0.shape[:-1] != flat.shape[:-1]:
+                    q0 = np.broadcast_to(q0, flat.shape[:-1] + q0.shape[-1:])
         tol_o = tol if tol_orientation is None else tol_orientation
-        rows = self._ik(flat, q0, method, tol, tol_o, max_iterations, max_restarts, seed, mask_argument(mask), nullspace_gain)
-        return IKSolution(rows, self.n)
+        rows = self._ik(flat, q0, method, tol, tol_o, max_iterations, max_restarts, seed, None if mask is None else _ik.mask_argument(mask), nullspace_gain)
+        return _ik.IKSolution(rows, self.n)
 
     def ik_all(self, T: np.ndarray, q0: Optional[Sequence[float]] = None, *, tol: float = 1e-10, tol_orientation: Optional[float] = None) -> "IKSolutions":
         """Every closed-form solution for the world tool pose ``T`` (4, 4): an
@@ -302,7 +308,7 @@ class Robot(_core.Model):
         max_restarts: int = 100,
         seed: int = 0,
         mask: Any = None,
-        nullspace_gain: float = 0.0,
+        nullspace_gain: float = 1.0,
     ) -> "IKSolution":
         """IK along a path of poses ``Ts`` (k, 4, 4): each solution nearest the previous one
         (the first nearest ``q0``), so a continuous branch is followed without joint flips.

@@ -28,7 +28,7 @@ fn options(method: &str, tol_position: f64, tol_orientation: f64, max_iterations
 impl PyModel {
     /// Solves IK for `target` (..., 16) (row-major 4×4 poses) from `q0` (..., n) or None:
     /// packed rows (..., n + 7).
-    #[pyo3(signature = (target, q0, method = "auto", tol_position = 1e-10, tol_orientation = 1e-10, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 0.0))]
+    #[pyo3(signature = (target, q0, method = "auto", tol_position = 1e-10, tol_orientation = 1e-10, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 1.0))]
     #[allow(clippy::too_many_arguments)]
     fn _ik<'py>(slf: &Bound<'py, Self>, target: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, method: &str, tol_position: f64, tol_orientation: f64, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<[bool; 6]>, nullspace_gain: f64) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = slf.borrow().model.dof();
@@ -77,7 +77,7 @@ impl PyModel {
 
     /// IK along a path of poses `targets` (k, 16), each solution nearest the previous:
     /// packed rows (k, n + 7).
-    #[pyo3(signature = (targets, q0 = None, method = "auto", tol_position = 1e-10, tol_orientation = 1e-10, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 0.0))]
+    #[pyo3(signature = (targets, q0 = None, method = "auto", tol_position = 1e-10, tol_orientation = 1e-10, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 1.0))]
     #[allow(clippy::too_many_arguments)]
     fn _ik_path<'py>(&mut self, py: Python<'py>, targets: &Bound<'py, PyAny>, q0: Option<Vec<f64>>, method: &str, tol_position: f64, tol_orientation: f64, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<[bool; 6]>, nullspace_gain: f64) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = self.model.dof();

@@ -95,15 +95,18 @@ pub struct IkOptions {
     /// Task rows [x, y, z, ωx, ωy, ωz] (world axes) that count; `[true, true, true, false,
     /// false, false]` is a position-only task. Default: all six.
     pub mask: [bool; 6],
-    /// Gain of the null-space motion towards `q0` (or the joint centres) for redundant tasks
-    /// (n > m), e.g. 0.1; default 0 (off): on random targets of a 7-DoF arm it cost about 3×
-    /// more restarts, so it is opt-in.
+    /// Redundancy resolution for redundant tasks (n > m): once converged, q moves towards `q0`
+    /// (or the joint centres without one) in the null space of J while the task holds, to the
+    /// solution locally nearest it (a few polish iterations; only iterates that meet the
+    /// tolerances are kept, so it never costs a solution). The value is the fraction of the
+    /// null-space step per iteration: 1 (default) the full Gauss–Newton step, values in (0, 1)
+    /// shorter steps (values above 1 count as 1), 0 turns it off.
     pub nullspace_gain: f64,
 }
 
 impl Default for IkOptions {
     fn default() -> Self {
-        IkOptions { method: IkMethod::Auto, tol_position: 1e-10, tol_orientation: 1e-10, max_iterations: None, max_restarts: 100, seed: 0, mask: [true; 6], nullspace_gain: 0.0 }
+        IkOptions { method: IkMethod::Auto, tol_position: 1e-10, tol_orientation: 1e-10, max_iterations: None, max_restarts: 100, seed: 0, mask: [true; 6], nullspace_gain: 1.0 }
     }
 }
 

@@ -11,10 +11,15 @@ use super::{bounded_step, Ctx, Residual};
 use crate::ik::IkOptions;
 
 /// Most polish iterations after convergence.
-const MAX_ITERATIONS: usize = 8;
+const MAX_ITERATIONS: usize = 6;
 
-/// Joint-space step norm below which the polish has converged.
-const STEP_TOL: f64 = 1e-10;
+/// Consecutive iterates off the tolerances after which the polish gives up (the nearest
+/// solution is then too far from the reference for a local refinement).
+const MAX_INVALID: usize = 3;
+
+/// Step norm, relative to ‖k (q_r − q)‖, below which the polish has converged: the
+/// null-space projection of the objective's gradient is then that small.
+const STEP_TOL: f64 = 1e-6;
 
 /// Moves the converged `ctx.b.q` (residual `r`) towards `ctx.b.reference` in the null space;
 /// returns the residual of the q left in `ctx.b.q` (the nearest iterate that still meets the
@@ -26,6 +31,7 @@ pub(crate) fn polish(ctx: &mut Ctx, r: Residual, opts: &IkOptions, serial: bool,
     let mut best_r = r;
     let mut best_d = distance2(ctx);
     let mut r = r;
+    let mut invalid = 0;
     for _ in 0..MAX_ITERATIONS {
         for i in 0..ctx.b.z.len() {
             ctx.b.z[i] = gain * (ctx.b.reference[i] - ctx.b.q[i]);
@@ -33,21 +39,28 @@ pub(crate) fn polish(ctx: &mut Ctx, r: Residual, opts: &IkOptions, serial: bool,
         if !(bounded_step(ctx, &r.e, 0.0, true) || bounded_step(ctx, &r.e, 1e-12, true)) {
             break;
         }
+        // at a stationary point the step (task correction + null-space motion) vanishes
         let step = ctx.b.dq.norm();
-        if !step.is_finite() || step < STEP_TOL {
+        if !step.is_finite() || step < STEP_TOL * (1.0 + ctx.b.z.norm()) {
             break;
         }
         ctx.evaluate_trial();
         ctx.accept();
         *iterations += 1;
         r = if serial { ctx.linearize_at_current_frames() } else { ctx.linearize() };
-        if converged(&r) {
-            let d = distance2(ctx);
-            if d < best_d {
-                best_d = d;
-                best_r = r;
-                ctx.b.best.copy_from(&ctx.b.q);
+        if !converged(&r) {
+            invalid += 1;
+            if invalid == MAX_INVALID {
+                break;
             }
+            continue;
+        }
+        invalid = 0;
+        let d = distance2(ctx);
+        if d < best_d {
+            best_d = d;
+            best_r = r;
+            ctx.b.best.copy_from(&ctx.b.q);
         }
     }
     ctx.b.q.copy_from(&ctx.b.best);
