@@ -11,11 +11,11 @@ use super::{bounded_step, Ctx, Residual};
 use crate::ik::IkOptions;
 
 /// Most polish iterations after convergence.
-const MAX_ITERATIONS: usize = 6;
+const MAX_ITERATIONS: usize = 10;
 
 /// Consecutive iterates off the tolerances after which the polish gives up (the nearest
 /// solution is then too far from the reference for a local refinement).
-const MAX_INVALID: usize = 3;
+const MAX_INVALID: usize = 4;
 
 /// Step norm, relative to ‖k (q_r − q)‖, below which the polish has converged: the
 /// null-space projection of the objective's gradient is then that small.
