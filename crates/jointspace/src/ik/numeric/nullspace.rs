@@ -11,11 +11,11 @@ use super::{bounded_step, Ctx, Residual};
 use crate::ik::IkOptions;
 
 /// Most polish iterations after convergence.
-const MAX_ITERATIONS: usize = 10;
+const MAX_ITERATIONS: usize = 12;
 
 /// Consecutive iterates off the tolerances after which the polish gives up (the nearest
 /// solution is then too far from the reference for a local refinement).
-const MAX_INVALID: usize = 4;
+const MAX_INVALID: usize = 6;
 
 /// Step norm, relative to ‖k (q_r − q)‖, below which the polish has converged: the
 /// null-space projection of the objective's gradient is then that small.
@@ -39,9 +39,10 @@ pub(crate) fn polish(ctx: &mut Ctx, r: Residual, opts: &IkOptions, serial: bool,
         if !(bounded_step(ctx, &r.e, 0.0, true) || bounded_step(ctx, &r.e, 1e-12, true)) {
             break;
         }
-        // at a stationary point the step (task correction + null-space motion) vanishes
+        // at a stationary point that meets the tolerances the step vanishes (off them, a small
+        // step is the task correction still to take)
         let step = ctx.b.dq.norm();
-        if !step.is_finite() || step < STEP_TOL * (1.0 + ctx.b.z.norm()) {
+        if !step.is_finite() || (invalid == 0 && step < STEP_TOL * (1.0 + ctx.b.z.norm())) {
             break;
         }
         ctx.evaluate_trial();
