@@ -11,14 +11,12 @@ origin, Craig's 0J, RTB ``jacob0``, Pinocchio ``LOCAL_WORLD_ALIGNED``).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Mapping, Optional, Sequence
+from typing import Any, Mapping, Optional, Sequence
 
 import numpy as np
 
 from . import _core
-
-if TYPE_CHECKING:
-    from .ik import IKSolution, IKSolutions
+from .ik import IKSolution, IKSolutions, mask_argument
 
 __all__ = ["Robot", "Dexterity", "DhTableResult"]
 
@@ -248,7 +246,7 @@ class Robot(_core.Model):
         seed: int = 0,
         mask: Any = None,
         nullspace_gain: float = 0.0,
-    ) -> "IKSolution":
+    ) -> IKSolution:
         """Inverse kinematics for the world tool pose ``T`` (4, 4), or a batch (..., 4, 4)
         solved in parallel in Rust.
 
@@ -264,8 +262,6 @@ class Robot(_core.Model):
         ``q0``: (n,) or (..., n) matching the batch. Returns an :class:`IKSolution`;
         ``success`` is true only for residuals under tolerance with q inside the limits.
         """
-        from .ik import IKSolution, mask_argument
-
         T = np.asarray(T, dtype=np.float64)
         if T.ndim < 2 or T.shape[-2:] != (4, 4):
             from .exceptions import ShapeError
@@ -280,13 +276,11 @@ class Robot(_core.Model):
         rows = self._ik(flat, q0, method, tol, tol_o, max_iterations, max_restarts, seed, mask_argument(mask), nullspace_gain)
         return IKSolution(rows, self.n)
 
-    def ik_all(self, T: np.ndarray, q0: Optional[Sequence[float]] = None, *, tol: float = 1e-10, tol_orientation: Optional[float] = None) -> "IKSolutions":
+    def ik_all(self, T: np.ndarray, q0: Optional[Sequence[float]] = None, *, tol: float = 1e-10, tol_orientation: Optional[float] = None) -> IKSolutions:
         """Every closed-form solution for the world tool pose ``T`` (4, 4): an
         :class:`IKSolutions` with ``q`` (k, n) inside the joint limits (revolute joints take
         the 2*pi shift nearest ``q0``), sorted by circular distance to ``q0`` (default zero),
         each verified by forward kinematics. Raises if the robot has no closed form."""
-        from .ik import IKSolutions
-
         rows, code = self._ik_all(T, q0, tol, tol if tol_orientation is None else tol_orientation)
         return IKSolutions(rows, self.n, code)
 
@@ -303,12 +297,10 @@ class Robot(_core.Model):
         seed: int = 0,
         mask: Any = None,
         nullspace_gain: float = 0.0,
-    ) -> "IKSolution":
+    ) -> IKSolution:
         """IK along a path of poses ``Ts`` (k, 4, 4): each solution nearest the previous one
         (the first nearest ``q0``), so a continuous branch is followed without joint flips.
         Returns a batched :class:`IKSolution` (``q``: (k, n))."""
-        from .ik import IKSolution, mask_argument
-
         Ts = np.asarray(Ts, dtype=np.float64).reshape(-1, 16)
         q0_list = None if q0 is None else [float(v) for v in np.asarray(q0, dtype=float).ravel()]
         tol_o = tol if tol_orientation is None else tol_orientation

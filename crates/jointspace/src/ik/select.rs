@@ -5,7 +5,7 @@ use super::analytic::{Candidates, MAX_JOINTS};
 use super::numeric::residual;
 use super::{AnalyticSolutions, IkOptions, Reason};
 use crate::data::Data;
-use crate::kinematics::forward::forward_kinematics_unchecked;
+use crate::kinematics::forward::forward_kinematics_from_sin_cos;
 use crate::model::{JointKind, Model};
 use crate::spatial::Pose;
 
@@ -54,7 +54,8 @@ pub fn fit_into_limits(model: &Model, q: &mut [f64], reference: &[f64]) -> bool 
             continue;
         }
         // the shift nearest the reference, then the nearest ones that fit
-        let mut best = *v + ((r - *v) / tau).round() * tau;
+        let gap = r - *v;
+        let mut best = if gap.abs() <= std::f64::consts::PI { *v } else { *v + (gap / tau).round() * tau };
         if !j.limits.contains(best, TOL) {
             let up = best + tau;
             let down = best - tau;
@@ -82,6 +83,16 @@ pub fn fit_into_limits(model: &Model, q: &mut [f64], reference: &[f64]) -> bool 
     true
 }
 
+/// Whether two joint vectors are the same configuration: every joint within 1e-9 (revolute
+/// joints on the circle); stops at the first joint that differs.
+fn same_solution(model: &Model, a: &[f64], b: &[f64]) -> bool {
+    model.joints().iter().zip(a.iter().zip(b)).all(|(j, (x, y))| {
+        let d = x - y;
+        let d = if j.kind == JointKind::Revolute { super::analytic::wrap(d) } else { d };
+        d.abs() < 1e-9
+    })
+}
+
 /// Verifies each candidate by FK (within the options' tolerances, rows in `mask`), fits it
 /// into the limits nearest `q0` (zero if `None`), drops duplicates, sorts by distance.
 pub(crate) fn verify_and_sort(model: &Model, data: &mut Data, target: &Pose, q0: Option<&[f64]>, opts: &IkOptions, cands: &Candidates, mask: &[bool; 6]) -> AnalyticSolutions {
@@ -99,7 +110,13 @@ pub(crate) fn verify_and_sort(model: &Model, data: &mut Data, target: &Pose, q0:
     let mut verified = 0;
     for k in 0..cands.len {
         let mut q = cands.q[k];
-        forward_kinematics_unchecked(model, data, &q[..n]);
+        // Candidates come in branches sharing their first joints: the frames of the joints
+        // before the first one that differs from the previous candidate are still valid.
+        let first = if k == 0 { 0 } else { (0..n).find(|&i| cands.q[k][i] != cands.q[k - 1][i]).unwrap_or(n) };
+        for (sc, z) in data.sin_cos.iter_mut().zip(&cands.turns[k][..n]).skip(first) {
+            *sc = (z.sin_angle(), z.cos_angle());
+        }
+        forward_kinematics_from_sin_cos(model, data, &q[..n], first);
         let r = residual(target, &data.tool_pose, &w);
         if !(r.position <= opts.tol_position && r.orientation <= opts.tol_orientation) {
             continue;
@@ -108,7 +125,7 @@ pub(crate) fn verify_and_sort(model: &Model, data: &mut Data, target: &Pose, q0:
         if !fit_into_limits(model, &mut q[..n], &reference[..n]) {
             continue;
         }
-        if (0..out.len).any(|i| circular_distance(model, &out.q[i][..n], &q[..n]) < 1e-9) {
+        if (0..out.len).any(|i| same_solution(model, &out.q[i][..n], &q[..n])) {
             continue;
         }
         let d = circular_distance(model, &q[..n], &reference[..n]);

@@ -86,7 +86,15 @@ pub(crate) fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[
             *sc = qi.sin_cos();
         }
     }
-    for (i, joint) in model.joints.iter().enumerate() {
+    forward_kinematics_from_sin_cos(model, data, q, 0);
+}
+
+/// [`forward_kinematics_unchecked`] for joints `first..n`, with (sin qᵢ, cos qᵢ) of their
+/// revolute joints already in `data.sin_cos` (the closed-form IK has them without calling sin
+/// or cos); `q` supplies the prismatic values. The frames of joints `0..first` must already be
+/// those of `q` (parents precede children, so they are all a later joint needs).
+pub(crate) fn forward_kinematics_from_sin_cos(model: &Model, data: &mut Data, q: &[f64], first: usize) {
+    for (i, joint) in model.joints.iter().enumerate().skip(first) {
         // ᵖXᵢ = placementᵢ · motionᵢ(qᵢ)
         let local = match joint.kind {
             JointKind::Revolute => placed_rotation(&joint.placement, data.sin_cos[i]),

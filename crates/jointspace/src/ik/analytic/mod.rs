@@ -13,18 +13,38 @@ pub mod subproblems;
 
 pub use geometry::{Family, Geometry, Shoulder, MAX_JOINTS};
 
-use nalgebra::{Rotation3, Vector3};
+use nalgebra::{Rotation3, UnitComplex, Vector3};
 
 use crate::spatial::Pose;
 
 /// Largest number of closed-form solutions (six joints).
 pub const MAX_SOLUTIONS: usize = 8;
 
-/// Raw closed-form candidates, angles in (−π, π], not yet verified or fitted into limits.
+/// A joint angle θ as the unit complex number cos θ + i sin θ: the subproblems produce sin θ
+/// and cos θ algebraically, rotations use them directly, and θ itself (`angle()`, in (−π, π])
+/// is taken once per joint, so no closed form calls sin or cos.
+pub type Turn = UnitComplex<f64>;
+
+/// The turn with cosine `c` and sine `s` (c² + s² = 1 up to rounding).
+#[inline]
+pub(crate) fn turn(c: f64, s: f64) -> Turn {
+    UnitComplex::from_cos_sin_unchecked(c, s)
+}
+
+/// `z` for sign +1, its conjugate (the angle −θ) for sign −1.
+#[inline]
+pub(crate) fn signed(z: Turn, sign: f64) -> Turn {
+    if sign < 0.0 { z.conjugate() } else { z }
+}
+
+/// Raw closed-form candidates, not yet verified or fitted into limits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Candidates {
-    /// Joint vectors; the first `n` entries of the first `len` rows are meaningful.
+    /// Joint values, rad in (−π, π] or m; the first `n` entries of the first `len` rows count.
     pub q: [[f64; MAX_JOINTS]; MAX_SOLUTIONS],
+    /// cos qᵢ + i sin qᵢ of each revolute joint (identity for prismatic joints), for the
+    /// verification by forward kinematics without recomputing sin and cos.
+    pub turns: [[Turn; MAX_JOINTS]; MAX_SOLUTIONS],
     /// Whether candidate k sits on a singularity (one member of a continuous family).
     pub singular: [bool; MAX_SOLUTIONS],
     /// Number of candidates.
@@ -35,7 +55,7 @@ pub struct Candidates {
 
 impl Default for Candidates {
     fn default() -> Self {
-        Candidates { q: [[0.0; MAX_JOINTS]; MAX_SOLUTIONS], singular: [false; MAX_SOLUTIONS], len: 0, out_of_reach: false }
+        Candidates { q: [[0.0; MAX_JOINTS]; MAX_SOLUTIONS], turns: [[Turn::identity(); MAX_JOINTS]; MAX_SOLUTIONS], singular: [false; MAX_SOLUTIONS], len: 0, out_of_reach: false }
     }
 }
 
@@ -45,9 +65,12 @@ impl Candidates {
         self.out_of_reach = false;
     }
 
-    pub(crate) fn push(&mut self, q: [f64; MAX_JOINTS], singular: bool) {
+    /// Adds a candidate: joint values `q` (rad or m) and the turns of the revolute joints
+    /// (each the angle's cos + i sin; identity for prismatic joints).
+    pub(crate) fn push(&mut self, q: &[f64; MAX_JOINTS], turns: &[Turn; MAX_JOINTS], singular: bool) {
         if self.len < MAX_SOLUTIONS {
-            self.q[self.len] = q;
+            self.q[self.len] = *q;
+            self.turns[self.len] = *turns;
             self.singular[self.len] = singular;
             self.len += 1;
         }
@@ -80,27 +103,27 @@ pub fn candidates(g: &Geometry, family: &Family, target: &Pose, out: &mut Candid
 /// Rotation rot(k, θ) about the unit axis k: R = cos θ I + sin θ [k]× + (1 − cos θ) k kᵀ
 /// (Rodrigues, Craig eq. 2.80), written out entry by entry.
 #[inline]
-pub(crate) fn rot(k: &Vector3<f64>, theta: f64) -> Rotation3<f64> {
-    let (s, c) = theta.sin_cos();
+pub(crate) fn rot(k: &Vector3<f64>, z: &Turn) -> Rotation3<f64> {
+    let (s, c) = (z.sin_angle(), z.cos_angle());
     let v = 1.0 - c;
-    let (x, y, z) = (k.x, k.y, k.z);
+    let (x, y, w) = (k.x, k.y, k.z);
     Rotation3::from_matrix_unchecked(nalgebra::Matrix3::new(
         c + x * x * v,
-        x * y * v - z * s,
-        x * z * v + y * s,
-        x * y * v + z * s,
+        x * y * v - w * s,
+        x * w * v + y * s,
+        x * y * v + w * s,
         c + y * y * v,
-        y * z * v - x * s,
-        x * z * v - y * s,
-        y * z * v + x * s,
-        c + z * z * v,
+        y * w * v - x * s,
+        x * w * v - y * s,
+        y * w * v + x * s,
+        c + w * w * v,
     ))
 }
 
 /// rot(k, θ) p without forming the matrix: p cos θ + (k × p) sin θ + k (kᵀp)(1 − cos θ).
 #[inline]
-pub(crate) fn rotate(k: &Vector3<f64>, theta: f64, p: &Vector3<f64>) -> Vector3<f64> {
-    let (s, c) = theta.sin_cos();
+pub(crate) fn rotate(k: &Vector3<f64>, z: &Turn, p: &Vector3<f64>) -> Vector3<f64> {
+    let (s, c) = (z.sin_angle(), z.cos_angle());
     p * c + k.cross(p) * s + k * (k.dot(p) * (1.0 - c))
 }
 
@@ -111,13 +134,20 @@ pub(crate) fn perpendicular(k: &Vector3<f64>) -> Vector3<f64> {
     k.cross(&a).normalize()
 }
 
-/// θ wrapped to (−π, π].
+/// θ wrapped to (−π, π]; one comparison for angles already there or one turn away.
 #[inline]
 pub(crate) fn wrap(theta: f64) -> f64 {
-    let t = theta.rem_euclid(std::f64::consts::TAU);
-    if t > std::f64::consts::PI {
-        t - std::f64::consts::TAU
+    use std::f64::consts::{PI, TAU};
+    let t = if theta > PI {
+        theta - TAU
+    } else if theta <= -PI {
+        theta + TAU
     } else {
-        t
+        theta
+    };
+    if t > -PI && t <= PI {
+        return t;
     }
+    let t = theta.rem_euclid(TAU);
+    if t > PI { t - TAU } else { t }
 }

@@ -7,7 +7,7 @@
 use nalgebra::Vector3;
 
 use super::subproblems::{sp1, sp3, sp4};
-use super::{perpendicular, rot, rotate, wrap, Candidates, Geometry, MAX_JOINTS};
+use super::{rot, rotate, signed, Candidates, Geometry, Turn, MAX_JOINTS};
 use crate::spatial::Pose;
 
 /// Every candidate for `target`; `b` is where axes 5 and 6 meet at q = 0.
@@ -26,40 +26,49 @@ pub(crate) fn solve(g: &Geometry, b: &Vector3<f64>, target: &Pose, out: &mut Can
         out.out_of_reach = true;
         return;
     }
+    let mut turns = [Turn::identity(); MAX_JOINTS];
     let mut q = [0.0; MAX_JOINTS];
-    for &q1 in t1.as_slice() {
-        let r1t = rot(&h[0], q1).inverse();
+    for z1 in t1.as_slice() {
+        q[0] = z1.angle();
+        let r1t = rot(&h[0], z1).inverse();
         let a = r1t * r06; // = rot(h₂, θ) R₅ R₆
+        let a_h6 = a * h[5];
         // h₂ᵀ R₅ h₆ = h₂ᵀ A h₆
-        let t5 = sp4(&h[1], &h[5], &h[4], h[1].dot(&(a * h[5])));
+        let t5 = sp4(&h[1], &h[5], &h[4], h[1].dot(&a_h6));
         if t5.approximate {
             out.out_of_reach = true;
             continue;
         }
-        for &q5 in t5.as_slice() {
-            let r5 = rot(&h[4], q5);
+        let p1 = r1t * p06 - p12;
+        for z5 in t5.as_slice() {
+            q[4] = z5.angle();
             // rot(h₂, θ) R₅h₆ = A h₆
-            let tt = sp1(&(r5 * h[5]), &(a * h[5]), &h[1]);
-            let theta = tt.theta[0];
-            let r234 = rot(&h[1], theta);
-            let x = perpendicular(&h[5]);
-            let t6 = sp1(&x, &((r234 * r5).inverse() * (a * x)), &h[5]);
-            let delta = r1t * p06 - p12 - r234 * p45; // = R₂(p₂₃ + R₃p₃₄)
+            let tt = sp1(&rotate(&h[4], z5, &h[5]), &a_h6, &h[1]);
+            let theta = tt.z[0];
+            let r234_h5 = rotate(&h[1], &theta, &h[4]);
+            // R₅R₆ = rot(h₂, θ)ᵀA and R₅ keeps h₅: rot(h₆, −q₆) h₅ = Aᵀ rot(h₂, θ) h₅
+            let t6 = sp1(&h[4], &(a.inverse() * r234_h5), &h[5]);
+            turns[5] = t6.z[0].conjugate();
+            q[5] = turns[5].angle();
+            let delta = p1 - rotate(&h[1], &theta, &p45); // = R₂(p₂₃ + R₃p₃₄)
             let t3 = sp3(&p34, &(-p23), &h[2], delta.norm());
             if t3.approximate {
                 out.out_of_reach = true;
                 continue;
             }
-            for &q3 in t3.as_slice() {
-                let t2 = sp1(&(p23 + rotate(&h[2], q3, &p34)), &delta, &h[1]);
-                let q2 = t2.theta[0];
-                q[0] = wrap(q1);
-                q[1] = wrap(q2);
-                q[2] = wrap(q3);
-                q[3] = wrap(s4 * (theta - q2 - s3 * q3));
-                q[4] = wrap(q5);
-                q[5] = wrap(t6.theta[0]);
-                out.push(q, tt.degenerate || t1.len == 1 || t5.len == 1 || t3.len == 1 || t2.degenerate);
+            for z3 in t3.as_slice() {
+                let t2 = sp1(&(p23 + rotate(&h[2], z3, &p34)), &delta, &h[1]);
+                let z2 = t2.z[0];
+                turns[0] = *z1;
+                turns[1] = z2;
+                turns[2] = *z3;
+                // q₄ = s₄(θ − q₂ − s₃q₃)
+                turns[3] = signed(theta * z2.conjugate() * signed(*z3, s3).conjugate(), s4);
+                turns[4] = *z5;
+                for i in 1..4 {
+                    q[i] = turns[i].angle();
+                }
+                out.push(&q, &turns, tt.degenerate || t1.len == 1 || t5.len == 1 || t3.len == 1 || t2.degenerate);
             }
         }
     }

@@ -9,35 +9,53 @@
 use nalgebra::{Rotation3, Vector3};
 
 use super::subproblems::{line_sphere, sp1, sp2, sp3, sp4};
-use super::{perpendicular, rot, rotate, wrap, Candidates, Geometry, Shoulder, MAX_JOINTS};
+use super::{rot, rotate, Candidates, Geometry, Shoulder, Turn, MAX_JOINTS};
 use crate::model::JointKind;
 use crate::spatial::Pose;
+
+/// Joints 1–3 of one shoulder solution: their values and turns, and R₁R₂R₃.
+struct ShoulderSolution {
+    q: [f64; MAX_JOINTS],
+    turns: [Turn; MAX_JOINTS],
+    r03: Rotation3<f64>,
+    singular: bool,
+}
 
 /// Every candidate for `target` of a spherical-wrist arm with wrist centre `w` (at q = 0).
 pub(crate) fn solve(g: &Geometry, w: &Vector3<f64>, shoulder: &Shoulder, target: &Pose, out: &mut Candidates) {
     let r06 = target.rotation * g.tool.rotation.inverse(); // R₁⋯R₆ = R_T R_Mᵀ
     let w_t = target.translation.vector - r06 * (g.tool.translation.vector - w); // wrist centre at the target
-    let mut q = [0.0; MAX_JOINTS];
+    let mut sol = ShoulderSolution { q: [0.0; MAX_JOINTS], turns: [Turn::identity(); MAX_JOINTS], r03: Rotation3::identity(), singular: false };
     match shoulder {
         Shoulder::Intersecting { c } | Shoulder::IntersectingPrismatic { c } => {
             // ‖w_t − c‖ depends on joint 3 only: rotations about axes through c keep it.
             let r = (w_t - c).norm();
             let p23 = g.o[2] - c;
             let p34 = w - g.o[2];
-            let t3 = if g.kind[2] == JointKind::Prismatic {
-                line_sphere(&(w - c), &g.h[2], r) // ‖(w − c) + q₃h₃‖ = r
+            // joint 3's values: (q₃, turn, v = the wrist centre relative to c after joint 3)
+            let mut third = [(0.0, Turn::identity(), Vector3::zeros()); 2];
+            let count = if g.kind[2] == JointKind::Prismatic {
+                let t3 = line_sphere(&(w - c), &g.h[2], r); // ‖(w − c) + q₃h₃‖ = r
+                if t3.approximate {
+                    out.out_of_reach = true;
+                    return;
+                }
+                for (slot, &s) in third.iter_mut().zip(t3.as_slice()) {
+                    *slot = (s, Turn::identity(), (w - c) + g.h[2] * s);
+                }
+                t3.len
             } else {
-                sp3(&p34, &(-p23), &g.h[2], r) // ‖p₂₃ + rot(h₃, q₃)p₃₄‖ = r
+                let t3 = sp3(&p34, &(-p23), &g.h[2], r); // ‖p₂₃ + rot(h₃, q₃)p₃₄‖ = r
+                if t3.approximate {
+                    out.out_of_reach = true;
+                    return;
+                }
+                for (slot, z3) in third.iter_mut().zip(t3.as_slice()) {
+                    *slot = (z3.angle(), *z3, p23 + rotate(&g.h[2], z3, &p34));
+                }
+                t3.len
             };
-            if t3.approximate {
-                out.out_of_reach = true;
-                return;
-            }
-            for &q3 in t3.as_slice() {
-                let v = match g.kind[2] {
-                    JointKind::Prismatic => (w - c) + g.h[2] * q3,
-                    JointKind::Revolute => p23 + rotate(&g.h[2], q3, &p34),
-                };
+            for &(q3, z3, v) in &third[..count] {
                 // rot(h₂, q₂) v = rot(h₁, q₁)ᵀ (w_t − c): subproblem 2
                 let (t2, t1) = sp2(&v, &(w_t - c), &g.h[1], &(-g.h[0]));
                 if t2.approximate {
@@ -45,10 +63,14 @@ pub(crate) fn solve(g: &Geometry, w: &Vector3<f64>, shoulder: &Shoulder, target:
                     continue;
                 }
                 for k in 0..t2.len {
-                    q[0] = t1.theta[k];
-                    q[1] = t2.theta[k];
-                    q[2] = if g.kind[2] == JointKind::Prismatic { q3 } else { wrap(q3) };
-                    wrist(g, &r06, &mut q, t1.degenerate || t3.len == 1, out);
+                    sol.q[..3].copy_from_slice(&[t1.angle(k), t2.angle(k), q3]);
+                    sol.turns[..3].copy_from_slice(&[t1.z[k], t2.z[k], z3]);
+                    sol.r03 = rot(&g.h[0], &t1.z[k]) * rot(&g.h[1], &t2.z[k]);
+                    if g.kind[2] == JointKind::Revolute {
+                        sol.r03 *= rot(&g.h[2], &z3);
+                    }
+                    sol.singular = t1.degenerate || count == 1;
+                    wrist(g, &r06, &sol, out);
                 }
             }
         }
@@ -63,39 +85,44 @@ pub(crate) fn solve(g: &Geometry, w: &Vector3<f64>, shoulder: &Shoulder, target:
                 out.out_of_reach = true;
                 return;
             }
-            for &q1 in t1.as_slice() {
-                let delta = rotate(&g.h[0], -q1, &p0w) - p12; // = R₂(p₂₃ + R₃p₃₄)
+            for z1 in t1.as_slice() {
+                let q1 = z1.angle();
+                let delta = rotate(&g.h[0], &z1.conjugate(), &p0w) - p12; // = R₂(p₂₃ + R₃p₃₄)
                 let t3 = sp3(&p34, &(-p23), &g.h[2], delta.norm());
                 if t3.approximate {
                     out.out_of_reach = true;
                     continue;
                 }
-                for &q3 in t3.as_slice() {
-                    let t2 = sp1(&(p23 + rotate(&g.h[2], q3, &p34)), &delta, &g.h[1]);
-                    q[0] = wrap(q1);
-                    q[1] = wrap(t2.theta[0]);
-                    q[2] = wrap(q3);
-                    wrist(g, &r06, &mut q, t1.degenerate || t1.len == 1 || t3.len == 1 || t2.degenerate, out);
+                let r1 = rot(&g.h[0], z1);
+                for z3 in t3.as_slice() {
+                    let t2 = sp1(&(p23 + rotate(&g.h[2], z3, &p34)), &delta, &g.h[1]);
+                    sol.q[..3].copy_from_slice(&[q1, t2.angle(0), z3.angle()]);
+                    sol.turns[..3].copy_from_slice(&[*z1, t2.z[0], *z3]);
+                    sol.r03 = r1 * rot(&g.h[1], &t2.z[0]) * rot(&g.h[2], z3);
+                    sol.singular = t1.degenerate || t1.len == 1 || t3.len == 1 || t2.degenerate;
+                    wrist(g, &r06, &sol, out);
                 }
             }
         }
     }
 }
 
-/// Joints 4–6 from R₄R₅R₆ = (R₁R₂R₃)ᵀ R₁⋯R₆ (q₁..q₃ already in `q`), pushing each candidate.
-fn wrist(g: &Geometry, r06: &Rotation3<f64>, q: &mut [f64; MAX_JOINTS], singular: bool, out: &mut Candidates) {
-    let r03 = rot(&g.h[0], q[0]) * rot(&g.h[1], q[1]) * if g.kind[2] == JointKind::Revolute { rot(&g.h[2], q[2]) } else { Rotation3::identity() };
-    let a = r03.inverse() * r06;
+/// Joints 4–6 from R₄R₅R₆ = A = (R₁R₂R₃)ᵀ R₁⋯R₆, pushing each candidate.
+fn wrist(g: &Geometry, r06: &Rotation3<f64>, shoulder: &ShoulderSolution, out: &mut Candidates) {
+    let a = shoulder.r03.inverse() * r06;
     let (h4, h5, h6) = (g.h[3], g.h[4], g.h[5]);
     // rot(h₅, q₅) h₆ = rot(h₄, q₄)ᵀ A h₆: subproblem 2
     let (t5, t4) = sp2(&h6, &(a * h6), &h5, &(-h4));
+    let (mut q, mut turns) = (shoulder.q, shoulder.turns);
     for k in 0..t5.len {
-        q[3] = wrap(t4.theta[k]);
-        q[4] = wrap(t5.theta[k]);
-        // rot(h₆, q₆) x = (R₄R₅)ᵀ A x for x ⟂ h₆: subproblem 1
-        let x = perpendicular(&h6);
-        let t6 = sp1(&x, &((rot(&h4, q[3]) * rot(&h5, q[4])).inverse() * (a * x)), &h6);
-        q[5] = wrap(t6.theta[0]);
-        out.push(*q, singular || t4.degenerate || t5.len == 1);
+        turns[3] = t4.z[k];
+        turns[4] = t5.z[k];
+        // R₅ keeps h₅, so A R₆ᵀ h₅ = R₄ h₅: rot(h₆, −q₆) h₅ = Aᵀ R₄ h₅ (subproblem 1)
+        let t6 = sp1(&h5, &(a.inverse() * rotate(&h4, &t4.z[k], &h5)), &h6);
+        turns[5] = t6.z[0].conjugate();
+        for i in 3..6 {
+            q[i] = turns[i].angle();
+        }
+        out.push(&q, &turns, shoulder.singular || t4.degenerate || t5.len == 1);
     }
 }

@@ -5,7 +5,7 @@
 use nalgebra::Vector3;
 
 use super::subproblems::{sp1, sp3};
-use super::{perpendicular, rotate, wrap, Candidates, Geometry, MAX_JOINTS};
+use super::{perpendicular, rotate, signed, wrap, Candidates, Geometry, Turn, MAX_JOINTS};
 use crate::spatial::Pose;
 
 /// Both elbow branches of the planar 2R arm, (q1, q2) in rad.
@@ -80,36 +80,26 @@ pub fn two_link_algebraic(l1: f64, l2: f64, x: f64, y: f64) -> Option<TwoLink> {
 /// plane); the orientation follows from q₁ + q₂.
 pub(crate) fn solve_2r(g: &Geometry, target: &Pose, out: &mut Candidates) {
     let p_t = target.translation.vector;
-    two_r(g, &p_t, &(g.tool.translation.vector - g.o[1]), out, |q1, q2| {
-        let mut q = [0.0; MAX_JOINTS];
-        q[0] = q1;
-        q[1] = q2;
-        q
-    });
+    two_r(g, &p_t, &(g.tool.translation.vector - g.o[1]), out, |_, _| Turn::identity());
 }
 
-/// The 3R family: total rotation about the common axis from the orientation, the wrist point
-/// (joint 3's axis) by the 2R solution, then q3 = (θ − q1 − s₂q2)/s₃.
+/// The 3R family: total rotation θ about the common axis from the orientation, the wrist point
+/// (joint 3's axis) by the 2R solution, then q3 = s₃(θ − q1 − s₂q2).
 pub(crate) fn solve_3r(g: &Geometry, target: &Pose, out: &mut Candidates) {
     let h = g.h[0];
     let r06 = target.rotation * g.tool.rotation.inverse(); // R = rot(h, θ) for a reachable pose
     let x = perpendicular(&h);
-    let theta = sp1(&x, &(r06 * x), &h).theta[0];
+    let theta = sp1(&x, &(r06 * x), &h).z[0];
     let p3t = g.tool.translation.vector - g.o[2];
     let w = target.translation.vector - r06 * p3t; // the point on axis 3
     let (s2, s3) = (h.dot(&g.h[1]).signum(), h.dot(&g.h[2]).signum());
-    two_r(g, &w, &(g.o[2] - g.o[1]), out, |q1, q2| {
-        let mut q = [0.0; MAX_JOINTS];
-        q[0] = q1;
-        q[1] = q2;
-        q[2] = wrap(s3 * (theta - q1 - s2 * q2));
-        q
-    });
+    two_r(g, &w, &(g.o[2] - g.o[1]), out, |z1, z2| signed(theta * z1.conjugate() * signed(z2, s2).conjugate(), s3));
 }
 
 /// Joints 1 and 2 about parallel axes place the point `o₂ + p2` (at q = 0) at `p_t`:
-/// ‖p₁₂ + rot(h₂, q₂) p2‖ = ‖p_t − o₁‖ (subproblem 3), then q₁ by subproblem 1.
-fn two_r(g: &Geometry, p_t: &Vector3<f64>, p2: &Vector3<f64>, out: &mut Candidates, make: impl Fn(f64, f64) -> [f64; MAX_JOINTS]) {
+/// ‖p₁₂ + rot(h₂, q₂) p2‖ = ‖p_t − o₁‖ (subproblem 3), then q₁ by subproblem 1; `third`
+/// gives joint 3's turn from (q₁, q₂) (unused by a 2R arm).
+fn two_r(g: &Geometry, p_t: &Vector3<f64>, p2: &Vector3<f64>, out: &mut Candidates, third: impl Fn(Turn, Turn) -> Turn) {
     let h1 = g.h[0];
     let p12 = g.o[1] - g.o[0];
     let delta = p_t - g.o[0];
@@ -123,9 +113,15 @@ fn two_r(g: &Geometry, p_t: &Vector3<f64>, p2: &Vector3<f64>, out: &mut Candidat
         out.out_of_reach = true;
         return;
     }
-    for &q2 in t2.as_slice() {
-        let v = p12 + rotate(&g.h[1], q2, p2);
+    for z2 in t2.as_slice() {
+        let v = p12 + rotate(&g.h[1], z2, p2);
         let t1 = sp1(&v, &delta, &h1);
-        out.push(make(wrap(t1.theta[0]), wrap(q2)), t1.degenerate || t2.len == 1);
+        let z1 = t1.z[0];
+        let turns = [z1, *z2, third(z1, *z2), Turn::identity(), Turn::identity(), Turn::identity()];
+        let mut q = [0.0; MAX_JOINTS];
+        for (qi, z) in q.iter_mut().zip(&turns).take(g.n) {
+            *qi = z.angle();
+        }
+        out.push(&q, &turns, t1.degenerate || t2.len == 1);
     }
 }

@@ -8,28 +8,32 @@
 
 use nalgebra::Vector3;
 
-use super::rotate;
+use super::{rotate, turn, Turn};
 
-/// Up to two angles (rad) and what kind of answer they are.
+/// Up to two angles, as turns cos θ + i sin θ, and what kind of answer they are.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Angles {
     /// The solutions; only the first `len` are meaningful.
-    pub theta: [f64; 2],
+    pub z: [Turn; 2],
     /// How many solutions (0, 1 or 2).
     pub len: usize,
-    /// Every angle solves the problem (the axis is degenerate); `theta[0]` is one member.
+    /// Every angle solves the problem (the axis is degenerate); `z[0]` is one member.
     pub degenerate: bool,
-    /// No exact solution: `theta` holds the closest (least-squares) angle.
+    /// No exact solution: `z` holds the closest (least-squares) angle.
     pub approximate: bool,
 }
 
 impl Angles {
-    fn one(theta: f64) -> Self {
-        Angles { theta: [theta, theta], len: 1, degenerate: false, approximate: false }
+    fn one(z: Turn) -> Self {
+        Angles { z: [z, z], len: 1, degenerate: false, approximate: false }
+    }
+    /// Solution i in rad, in (−π, π].
+    pub fn angle(&self, i: usize) -> f64 {
+        self.z[i].angle()
     }
     /// The solutions as a slice.
-    pub fn as_slice(&self) -> &[f64] {
-        &self.theta[..self.len]
+    pub fn as_slice(&self) -> &[Turn] {
+        &self.z[..self.len]
     }
 }
 
@@ -38,31 +42,32 @@ const ZERO: f64 = 1e-12;
 
 /// Subproblem 1: θ with rot(k, θ) p1 = p2.
 ///
-/// θ = atan2(kᵀ(p1 × p2), p1⊥ᵀ p2⊥) with p⊥ = p − (kᵀp)k. If p1 lies on the axis every θ
-/// solves it (degenerate, θ = 0 returned).
+/// With p⊥ = p − (kᵀp)k: cos θ ∝ p1⊥ᵀ p2⊥ and sin θ ∝ kᵀ(p1 × p2). If p1 lies on the axis
+/// every θ solves it (degenerate, θ = 0 returned).
 ///
 /// ```
 /// use nalgebra::Vector3;
 /// use jointspace::ik::analytic::subproblems::sp1;
 /// let a = sp1(&Vector3::x(), &Vector3::y(), &Vector3::z());
-/// assert!((a.theta[0] - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+/// assert!((a.angle(0) - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
 /// ```
 pub fn sp1(p1: &Vector3<f64>, p2: &Vector3<f64>, k: &Vector3<f64>) -> Angles {
     let u = p1 - k * k.dot(p1);
     let v = p2 - k * k.dot(p2);
-    let scale = p1.norm().max(p2.norm()).max(1.0);
-    let mut a = Angles::one(k.dot(&u.cross(&v)).atan2(u.dot(&v)));
-    if u.norm() < ZERO * scale || v.norm() < ZERO * scale {
-        a.theta = [0.0, 0.0];
-        a.degenerate = true;
+    let scale = p1.norm_squared().max(p2.norm_squared()).max(1.0);
+    let (c, s) = (u.dot(&v), k.dot(&u.cross(&v)));
+    let r = (c * c + s * s).sqrt();
+    if u.norm_squared() < ZERO * ZERO * scale || v.norm_squared() < ZERO * ZERO * scale || r == 0.0 {
+        return Angles { degenerate: true, ..Angles::one(Turn::identity()) };
     }
-    a
+    Angles::one(turn(c / r, s / r))
 }
 
 /// Subproblem 4: θ with hᵀ rot(k, θ) p = d (up to two).
 ///
 /// rot(k, θ)p = k kᵀp + cos θ p⊥ + sin θ (k × p), so a cos θ + b sin θ = d − (hᵀk)(kᵀp) with
-/// a = hᵀp⊥, b = hᵀ(k × p): θ = atan2(b, a) ± acos((d − c)/√(a² + b²)).
+/// a = hᵀp⊥, b = hᵀ(k × p): θ = φ ± δ with φ = atan2(b, a), cos δ = (d − c)/√(a² + b²);
+/// the turns are e^{iφ} e^{±iδ}, without calling a trigonometric function.
 ///
 /// ```
 /// use nalgebra::Vector3;
@@ -72,25 +77,27 @@ pub fn sp1(p1: &Vector3<f64>, p2: &Vector3<f64>, k: &Vector3<f64>) -> Angles {
 /// ```
 pub fn sp4(h: &Vector3<f64>, p: &Vector3<f64>, k: &Vector3<f64>, d: f64) -> Angles {
     let kxp = k.cross(p);
-    let a = h.dot(&(p - k * k.dot(p)));
+    let kp = k.dot(p);
+    let a = h.dot(p) - h.dot(k) * kp; // hᵀp⊥
     let b = h.dot(&kxp);
-    let c = h.dot(k) * k.dot(p);
-    let r = a.hypot(b);
+    let c = h.dot(k) * kp;
+    let r = (a * a + b * b).sqrt();
     let scale = p.norm().max(d.abs()).max(1.0);
     if r < ZERO * scale {
-        return Angles { theta: [0.0, 0.0], len: 1, degenerate: (d - c).abs() < 1e-9 * scale, approximate: (d - c).abs() >= 1e-9 * scale };
+        let exact = (d - c).abs() < 1e-9 * scale;
+        return Angles { z: [Turn::identity(); 2], len: 1, degenerate: exact, approximate: !exact };
     }
-    let phi = b.atan2(a);
+    let phi = turn(a / r, b / r);
     let x = (d - c) / r;
     if x.abs() > 1.0 - 1e-12 {
         // A double root (|x| = 1, a workspace boundary), or no exact solution: cos(θ − φ) = ±1
         // is the closest. Within 1e-12 of the boundary the two roots are the same to within
         // rounding (acos is ill-conditioned there), so one is returned.
-        let theta = if x > 0.0 { phi } else { phi + std::f64::consts::PI };
-        return Angles { theta: [theta, theta], len: 1, degenerate: false, approximate: x.abs() > 1.0 + 1e-9 };
+        let z = if x > 0.0 { phi } else { turn(-phi.re, -phi.im) };
+        return Angles { z: [z, z], len: 1, degenerate: false, approximate: x.abs() > 1.0 + 1e-9 };
     }
-    let delta = x.acos();
-    Angles { theta: [phi + delta, phi - delta], len: 2, degenerate: false, approximate: false }
+    let sd = (1.0 - x * x).sqrt(); // sin δ
+    Angles { z: [phi * turn(x, sd), phi * turn(x, -sd)], len: 2, degenerate: false, approximate: false }
 }
 
 /// Subproblem 3: θ with ‖rot(k, θ) p1 − p2‖ = d (up to two).
@@ -123,14 +130,32 @@ pub fn sp3(p1: &Vector3<f64>, p2: &Vector3<f64>, k: &Vector3<f64>, d: f64) -> An
 /// ```
 pub fn sp2(p1: &Vector3<f64>, p2: &Vector3<f64>, k1: &Vector3<f64>, k2: &Vector3<f64>) -> (Angles, Angles) {
     let t1 = sp4(k2, p1, k1, k2.dot(p2));
-    let mut t2 = Angles { theta: [0.0; 2], len: t1.len, degenerate: false, approximate: t1.approximate };
+    let mut t2 = Angles { z: [Turn::identity(); 2], len: t1.len, degenerate: false, approximate: t1.approximate };
     for i in 0..t1.len {
-        let target = rotate(k1, t1.theta[i], p1);
+        let target = rotate(k1, &t1.z[i], p1);
         let a = sp1(p2, &target, k2);
-        t2.theta[i] = a.theta[0];
+        t2.z[i] = a.z[0];
         t2.degenerate |= a.degenerate;
     }
     (t1, t2)
+}
+
+/// Up to two lengths (m), the answer of [`line_sphere`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lengths {
+    /// The solutions; only the first `len` are meaningful.
+    pub s: [f64; 2],
+    /// How many solutions (1 or 2).
+    pub len: usize,
+    /// No exact solution: `s` holds the closest point of the line.
+    pub approximate: bool,
+}
+
+impl Lengths {
+    /// The solutions as a slice.
+    pub fn as_slice(&self) -> &[f64] {
+        &self.s[..self.len]
+    }
 }
 
 /// The prismatic case: s with ‖a + s k‖ = r (a line meets a sphere; up to two).
@@ -143,18 +168,18 @@ pub fn sp2(p1: &Vector3<f64>, p2: &Vector3<f64>, k1: &Vector3<f64>, k2: &Vector3
 /// let s = line_sphere(&Vector3::zeros(), &Vector3::z(), 2.0);
 /// assert_eq!(s.as_slice(), &[2.0, -2.0]);
 /// ```
-pub fn line_sphere(a: &Vector3<f64>, k: &Vector3<f64>, r: f64) -> Angles {
+pub fn line_sphere(a: &Vector3<f64>, k: &Vector3<f64>, r: f64) -> Lengths {
     let b = a.dot(k);
     let disc = b * b - (a.norm_squared() - r * r);
     let scale = r.max(a.norm()).max(1.0);
     if disc < 0.0 {
-        return Angles { theta: [-b, -b], len: 1, degenerate: false, approximate: disc < -1e-9 * scale * scale };
+        return Lengths { s: [-b, -b], len: 1, approximate: disc < -1e-9 * scale * scale };
     }
     let root = disc.sqrt();
     if root < 1e-12 * scale {
-        return Angles::one(-b);
+        return Lengths { s: [-b, -b], len: 1, approximate: false };
     }
-    Angles { theta: [-b + root, -b - root], len: 2, degenerate: false, approximate: false }
+    Lengths { s: [-b + root, -b - root], len: 2, approximate: false }
 }
 
 #[cfg(test)]
@@ -174,10 +199,10 @@ mod tests {
         let d = h.dot(&(rodrigues(&k, 0.8) * p));
         let a = sp4(&h, &p, &k, d);
         assert_eq!(a.len, 2);
-        for &t in a.as_slice() {
-            assert!((h.dot(&(rodrigues(&k, t) * p)) - d).abs() < 1e-13);
+        for i in 0..a.len {
+            assert!((h.dot(&(rodrigues(&k, a.angle(i)) * p)) - d).abs() < 1e-13);
         }
-        assert!(a.as_slice().iter().any(|t| (t - 0.8).abs() < 1e-12 || (t - 0.8 - std::f64::consts::TAU).abs() < 1e-12));
+        assert!((0..a.len).any(|i| (a.angle(i) - 0.8).abs() < 1e-12));
     }
 
     #[test]
@@ -189,7 +214,7 @@ mod tests {
         let (t1, t2) = sp2(&p1, &p2, &k1, &k2);
         assert_eq!(t1.len, 2);
         for i in 0..2 {
-            let e = rodrigues(&k1, t1.theta[i]) * p1 - rodrigues(&k2, t2.theta[i]) * p2;
+            let e = rodrigues(&k1, t1.angle(i)) * p1 - rodrigues(&k2, t2.angle(i)) * p2;
             assert!(e.norm() < 1e-13, "{e}");
         }
     }
