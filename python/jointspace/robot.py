@@ -262,18 +262,8 @@ class Robot(_core.Model):
         ``q0``: (n,) or (..., n) matching the batch. Returns an :class:`IKSolution`;
         ``success`` is true only for residuals under tolerance with q inside the limits.
         """
-        T = np.asarray(T, dtype=np.float64)
-        if T.ndim < 2 or T.shape[-2:] != (4, 4):
-            from .exceptions import ShapeError
-
-            raise ShapeError(f"T has shape {T.shape}, expected (4, 4) or (..., 4, 4)")
-        flat = T.reshape(T.shape[:-2] + (16,))
-        if q0 is not None:
-            q0 = np.asarray(q0, dtype=np.float64)
-            if q0.shape[:-1] != flat.shape[:-1]:
-                q0 = np.broadcast_to(q0, flat.shape[:-1] + q0.shape[-1:])
         tol_o = tol if tol_orientation is None else tol_orientation
-        rows = self._ik(flat, q0, method, tol, tol_o, max_iterations, max_restarts, seed, mask_argument(mask), nullspace_gain)
+        rows = self._ik(T, q0, method, tol, tol_o, max_iterations, max_restarts, seed, None if mask is None else mask_argument(mask), nullspace_gain)
         return IKSolution(rows, self.n)
 
     def ik_all(self, T: np.ndarray, q0: Optional[Sequence[float]] = None, *, tol: float = 1e-10, tol_orientation: Optional[float] = None) -> IKSolutions:

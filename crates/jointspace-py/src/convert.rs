@@ -25,10 +25,15 @@ fn exception_name(error: &Error) -> &'static str {
 
 /// A core [`Error`] as the matching `jointspace.exceptions` exception.
 pub fn to_py_err(error: Error) -> PyErr {
+    exception(exception_name(&error), error.to_string())
+}
+
+/// The `jointspace.exceptions` exception `class` (e.g. `"ShapeError"`) with `message`.
+pub fn exception(class: &str, message: String) -> PyErr {
     Python::attach(|py| {
-        let class = py.import("jointspace.exceptions").and_then(|m| m.getattr(exception_name(&error)));
+        let class = py.import("jointspace.exceptions").and_then(|m| m.getattr(class));
         match class.and_then(|c| c.cast_into::<PyType>().map_err(PyErr::from)) {
-            Ok(class) => PyErr::from_type(class, error.to_string()),
+            Ok(class) => PyErr::from_type(class, message),
             Err(import_error) => import_error,
         }
     })

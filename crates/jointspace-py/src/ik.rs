@@ -5,11 +5,11 @@
 
 use jointspace::ik::{self, IkMethod, IkOptions, IkReport, Reason};
 use jointspace::spatial::Pose;
-use numpy::{PyArrayDyn, PyArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::batched::map_rows;
-use crate::convert::{f64_array, new_array, read_pose, slice_mut, IntoPy};
+use crate::convert::{exception, f64_array, new_array, read_pose, slice_mut, IntoPy};
 use crate::model::PyModel;
 
 /// Values after q in a packed result row.
@@ -24,25 +24,80 @@ fn options(method: &str, tol_position: f64, tol_orientation: f64, max_iterations
     Ok(IkOptions { method: IkMethod::parse(method).py()?, tol_position, tol_orientation, max_iterations, max_restarts, seed, mask: mask.unwrap_or([true; 6]), nullspace_gain })
 }
 
+/// The most common call without conversion or reshaping: one contiguous (4, 4) float64 pose
+/// and no q0 or a contiguous (n,) one. `None` for anything else.
+fn single_pose<'py>(slf: &Bound<'py, PyModel>, target: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, opts: &IkOptions) -> PyResult<Option<Bound<'py, PyArrayDyn<f64>>>> {
+    let Ok(t) = target.cast::<PyArray2<f64>>() else { return Ok(None) };
+    // SAFETY: the GIL is held for the whole call, so no Python code can write the arrays.
+    let Ok(t) = (unsafe { t.as_slice() }) else { return Ok(None) };
+    if t.len() != 16 {
+        return Ok(None);
+    }
+    let q0 = match q0 {
+        None => None,
+        Some(q) => match q.cast::<PyArray1<f64>>().ok().and_then(|a| unsafe { a.as_slice() }.ok()) {
+            Some(slice) => Some(slice),
+            None => return Ok(None),
+        },
+    };
+    let mut this = slf.borrow_mut();
+    let PyModel { model, data } = &mut *this;
+    let n = model.dof();
+    let out = new_array(slf.py(), &[], &[n + REPORT_LEN]);
+    let row = slice_mut(&out);
+    let pose = read_pose(t, "T").py()?;
+    let (q, rest) = row.split_at_mut(n);
+    let report = ik::solve(model, data, &pose, q0, opts, q).py()?;
+    write_report(&report, rest);
+    Ok(Some(out))
+}
+
+/// `T` (4, 4) or (..., 4, 4) as rows (..., 16), or a ShapeError.
+fn pose_rows<'py>(target: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let t = f64_array(target, "T")?;
+    let shape = t.shape();
+    let rank = shape.len();
+    if rank < 2 || shape[rank - 2..] != [4, 4] {
+        let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
+        let message = format!("T has shape ({}), expected (4, 4) or (..., 4, 4)", dims.join(", "));
+        return Err(exception("ShapeError", message));
+    }
+    let mut dims = shape[..rank - 2].to_vec();
+    dims.push(16);
+    t.reshape(dims)
+}
+
 #[pymethods]
 impl PyModel {
-    /// Solves IK for `target` (..., 16) (row-major 4×4 poses) from `q0` (..., n) or None:
-    /// packed rows (..., n + 7).
+    /// Solves IK for `target` (4, 4) or (..., 4, 4) from `q0` (n,), (..., n) or None:
+    /// packed rows (..., n + 7). A q0 of shape (n,) starts every pose of a batch.
     #[pyo3(signature = (target, q0, method = "auto", tol_position = 1e-10, tol_orientation = 1e-10, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 0.0))]
     #[allow(clippy::too_many_arguments)]
     fn _ik<'py>(slf: &Bound<'py, Self>, target: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, method: &str, tol_position: f64, tol_orientation: f64, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<[bool; 6]>, nullspace_gain: f64) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = slf.borrow().model.dof();
         let opts = options(method, tol_position, tol_orientation, max_iterations, max_restarts, seed, mask, nullspace_gain)?;
+        if let Some(out) = single_pose(slf, target, q0, &opts)? {
+            return Ok(out);
+        }
+        let flat = pose_rows(target)?;
+        let q0 = q0.map(|q| f64_array(q, "q0")).transpose()?;
+        // a single q0 (n,) for a batch of poses: every row starts there
+        let shared_q0 = match &q0 {
+            Some(q) if q.ndim() == 1 && flat.ndim() > 1 => Some(q.readonly()),
+            _ => None,
+        };
+        let shared = shared_q0.as_ref().map(|q| q.as_slice()).transpose()?;
         let run = |m: &jointspace::Model, d: &mut jointspace::Data, x: &[&[f64]], out: &mut [f64]| {
-            let pose = read_pose(x[0], "target")?;
+            let pose = read_pose(x[0], "T")?;
             let (q, rest) = out.split_at_mut(n);
-            let report = ik::solve(m, d, &pose, x.get(1).copied(), &opts, q)?;
+            let report = ik::solve(m, d, &pose, shared.or(x.get(1).copied()), &opts, q)?;
             write_report(&report, rest);
             Ok(())
         };
-        match q0 {
-            Some(q0) => map_rows(slf, &[(target, "target", 16), (q0, "q0", n)], &[n + REPORT_LEN], run),
-            None => map_rows(slf, &[(target, "target", 16)], &[n + REPORT_LEN], run),
+        let flat = flat.as_any();
+        match &q0 {
+            Some(q0) if shared.is_none() => map_rows(slf, &[(flat, "T", 16), (q0.as_any(), "q0", n)], &[n + REPORT_LEN], run),
+            _ => map_rows(slf, &[(flat, "T", 16)], &[n + REPORT_LEN], run),
         }
     }
 
