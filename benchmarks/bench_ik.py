@@ -1,30 +1,54 @@
-"""Inverse kinematics side by side with Robotics Toolbox, ikpy, EAIK and ik-geo.
+"""Inverse kinematics side by side with RTB, TRAC-IK, Pinocchio, ikpy, EAIK and ik-geo.
 
-Protocol (per robot): 1,000 random reachable targets T = FK(q) with q uniform inside the joint
-limits (seed 0); two start sets: random inside the limits (seed 1) and q = 0. Success means
-position error < 1e-6 m, orientation error < 1e-6 rad and q inside the limits, all checked
-here with the same FK for every solver. RTB's C++ solvers get tol=5e-13 (their tol bounds
-½‖e‖²). Times are per call from Python (perf_counter around each call): median and mean.
-Analytic: time per pose for every solution, and whether all of them were found (compared by
-FK-verified solution counts). Run: python benchmarks/bench_ik.py [--targets N]
+Numeric protocol (Puma 560, UR5, Panda, iiwa 14): N random reachable targets T = FK(q), q
+uniform inside the joint limits clipped to ±180° (seed 0); two start sets: random inside the
+same range (seed 1) and q = 0 (outside the Panda's limits on joint 4). Success means position
+error < 1e-6 m, orientation error < 1e-6 rad and q inside the limits, checked here with our FK
+for every solver; "reached" drops the limit condition. Times are per call from Python
+(perf_counter around the call only; a peer's target conversion, e.g. TRAC-IK's quaternion, is
+done before): median, mean, and mean of the failed calls. Solvers: ours (auto, dls, newton,
+hybrid; default tol 1e-10), RTB's C++ ik_LM/ik_NR/ik_GN (tol 5e-13 on ½‖e‖², joint limits on),
+TRAC-IK (Speed, 5 ms, eps 5e-7 a component), Pinocchio's documented CLIK loop (eps 1e-7,
+IT_MAX 1000, DT 0.1, damp 1e-12, no limit handling), ikpy (first 100 targets only: slow).
+TRAC-IK, Pinocchio and ikpy read one URDF written from our model (checked against our FK).
+
+Analytic: every solution of a pose on the Puma 560 and the UR5 (their DH tables with ±180°
+limits so every branch counts), ours vs EAIK vs ik-geo; a solution counts once (modulo 2π) if
+its FK is within 1e-6; "all found" = the solver found as many as all solvers together.
+
+Batched: ``robot.ik(Ts, q0s)`` on 10,000 targets in one call, run in a subprocess per thread
+count (RAYON_NUM_THREADS is read once), µs per target and the speed-up.
+
+Run: python benchmarks/bench_ik.py [--targets N] [--robots puma560,ur5,panda,iiwa]
+[--analytic-only] [--skip-slow] [--batched-targets N] [--threads 1,2]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import statistics
+import subprocess
+import sys
 import time
+import warnings
 
 import numpy as np
 import roboticstoolbox as rtb
 
 import jointspace as js
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import ik_peers as peers  # noqa: E402
+
 TOL = 1e-6
+IKPY_TARGETS = 100
+ROBOTS = ("puma560", "ur5", "panda", "iiwa")
 
 
-def dh_rows(robot: rtb.DHRobot) -> list[dict]:
-    return [dict(a=l.a, alpha=l.alpha, d=l.d, theta=l.offset, qlim=tuple(l.qlim)) for l in robot.links]
+def dh_rows(robot: rtb.DHRobot, qlim=None) -> list[dict]:
+    return [dict(a=l.a, alpha=l.alpha, d=l.d, theta=l.offset, qlim=tuple(l.qlim) if qlim is None else qlim) for l in robot.links]
 
 
 def ours_from_rtb(robot: rtb.DHRobot, name: str) -> js.Robot:
@@ -34,179 +58,197 @@ def ours_from_rtb(robot: rtb.DHRobot, name: str) -> js.Robot:
     return js.Robot.from_dh(dh_rows(robot), conv, base=base, tool=tool, name=name)
 
 
+def make_robot(name: str) -> tuple[js.Robot, rtb.DHRobot]:
+    """(ours, RTB's) for one benchmark arm: RTB's own DH model where it has one, else RTB built from ours."""
+    if name == "puma560":
+        return js.models.puma560(), rtb.models.DH.Puma560()
+    if name == "ur5":
+        theirs = rtb.models.DH.UR5()
+        for link in theirs.links:  # RTB's UR5 has no limits; the real arm turns ±360°
+            link.qlim = np.array([-2 * np.pi, 2 * np.pi])
+        return ours_from_rtb(theirs, "ur5"), theirs
+    if name == "panda":
+        theirs = rtb.models.DH.Panda()
+        return ours_from_rtb(theirs, "panda"), theirs
+    if name == "iiwa":  # RTB 1.5 has no DH iiwa
+        ours = js.models.iiwa14()
+        return ours, peers.rtb_from_ours(ours)
+    raise SystemExit(f"unknown robot {name!r}; choose from {', '.join(ROBOTS)}")
+
+
 def errors(ours: js.Robot, q: np.ndarray, T: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Position error (m), orientation error (rad) and "inside the limits" of q (..., n) for T."""
     F = ours.fk(q)
     dp = np.linalg.norm(F[..., :3, 3] - T[..., :3, 3], axis=-1)
     R = np.swapaxes(T[..., :3, :3], -1, -2) @ F[..., :3, :3]
     c = np.clip((np.trace(R, axis1=-2, axis2=-1) - 1) / 2, -1, 1)
-    do = np.arccos(c)
     # arccos loses precision near 0: use the antisymmetric part there
     w = np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0], R[..., 1, 0] - R[..., 0, 1]], -1) / 2
-    do = np.where(c > 0.99, np.arcsin(np.clip(np.linalg.norm(w, axis=-1), 0, 1)), do)
+    do = np.where(c > 0.99, np.arcsin(np.clip(np.linalg.norm(w, axis=-1), 0, 1)), np.arccos(c))
     lo, hi = ours.qlim[:, 0], ours.qlim[:, 1]
     inside = np.all((q >= lo - 1e-9) & (q <= hi + 1e-9), axis=-1)
     return dp, do, inside
 
 
-def run(label: str, solve, ours: js.Robot, Ts: np.ndarray, q0s: np.ndarray) -> dict:
+def run(label: str, solver, ours: js.Robot, Ts: np.ndarray, q0s: np.ndarray) -> dict:
+    """Time ``solve`` on each (T, q0) and score it with the common check."""
+    prep, solve = solver
     qs, times = [], []
     for T, q0 in zip(Ts, q0s):
+        target = prep(T)
         t0 = time.perf_counter()
-        q = solve(T, q0)
+        try:
+            q = solve(target, q0)
+        except Exception:  # a peer raising counts as a failure
+            q = np.full(ours.n, np.nan)
         times.append((time.perf_counter() - t0) * 1e6)
-        qs.append(q)
-    q = np.array(qs, dtype=float)
-    ok_q = np.all(np.isfinite(q), axis=1)
-    q = np.where(ok_q[:, None], q, 0.0)
-    dp, do, inside = errors(ours, q, Ts)
-    success = ok_q & (dp < TOL) & (do < TOL) & inside
-    return dict(label=label, success=100 * success.mean(), median=statistics.median(times), mean=float(np.mean(times)))
+        qs.append(np.asarray(q, dtype=float).reshape(ours.n))
+    q = np.array(qs)
+    finite = np.all(np.isfinite(q), axis=1)
+    dp, do, inside = errors(ours, np.where(finite[:, None], q, 0.0), Ts)
+    reached = finite & (dp < TOL) & (do < TOL)
+    success = reached & inside
+    times = np.array(times)
+    fail = float(times[~success].mean()) if (~success).any() else float("nan")
+    return dict(label=label, success=100 * success.mean(), reached=100 * reached.mean(), median=float(np.median(times)), mean=float(times.mean()), fail=fail, n=len(Ts))
 
 
-def numeric_table(name: str, ours: js.Robot, theirs: rtb.DHRobot, n_targets: int, ikpy_chain=None) -> list[dict]:
-    rng = np.random.default_rng(0)
-    lo, hi = ours.qlim[:, 0], ours.qlim[:, 1]
-    lo_s, hi_s = np.maximum(lo, -np.pi), np.minimum(hi, np.pi)
-    q_true = rng.uniform(lo_s, hi_s, size=(n_targets, ours.n))
-    Ts = ours.fk(q_true)
-    assert np.allclose(theirs.fkine(q_true[0]).A, Ts[0], atol=1e-9), "models disagree"
-    starts = {"random": np.random.default_rng(1).uniform(lo_s, hi_s, size=(n_targets, ours.n)), "zero": np.zeros((n_targets, ours.n))}
-    rows = []
+def targets(ours: js.Robot, n: int, seed: int) -> np.ndarray:
+    lo, hi = np.maximum(ours.qlim[:, 0], -np.pi), np.minimum(ours.qlim[:, 1], np.pi)
+    return np.random.default_rng(seed).uniform(lo, hi, size=(n, ours.n))
+
+
+def numeric_rows(name: str, skip_slow: bool, n_targets: int):
+    """Yield one result row per (start, solver) for robot ``name``."""
+    ours, theirs = make_robot(name)
+    Ts = ours.fk(targets(ours, n_targets, 0))
+    q = targets(ours, 3, 5)
+    assert np.allclose(np.array([theirs.fkine(qi).A for qi in q]), ours.fk(q), atol=1e-9), f"RTB and our {name} disagree"
+    urdf = peers.urdf_of(ours)
+    peers.check_urdf(ours, urdf)
+    solvers = [(f"jointspace {m}", (lambda T: T, lambda T, q0, m=m: ours.ik(T, q0, method=m).q), n_targets) for m in ("auto", "dls", "newton", "hybrid")]
+    solvers += [(f"RTB {m}", peers.rtb_solver(theirs, m), n_targets) for m in ("ik_LM", "ik_NR", "ik_GN")]
+    optional = [("TRAC-IK", lambda: peers.tracik_solver(urdf), n_targets)]
+    if not skip_slow:
+        optional += [("Pinocchio CLIK (docs)", lambda: peers.clik_solver(urdf), n_targets), (f"ikpy ({min(IKPY_TARGETS, n_targets)} targets)", lambda: peers.ikpy_solver(urdf, ours.n), IKPY_TARGETS)]
+    for label, make, k in optional:
+        try:
+            solvers.append((label, make(), k))
+        except ImportError as e:
+            print(f"  skipped {label}: {e}")
+    starts = {"random": targets(ours, n_targets, 1), "zero": np.zeros((n_targets, ours.n))}
     for start, q0s in starts.items():
-        methods = ["auto", "dls", "newton", "hybrid"]
-        for m in methods:
-            rows.append(run(f"jointspace {m}", lambda T, q0, m=m: ours.ik(T, q0, method=m).q, ours, Ts, q0s) | dict(start=start, robot=name))
-        for m in ["ik_LM", "ik_NR", "ik_GN"]:
-            f = getattr(theirs.ets(), m)
-
-            def solve(T, q0, f=f):
-                sol = f(T, q0=q0, tol=5e-13, joint_limits=True)
-                return sol.q if hasattr(sol, "q") else sol[0]
-
-            rows.append(run(f"RTB {m}", solve, ours, Ts, q0s) | dict(start=start, robot=name))
-        if ikpy_chain is not None:
-            def solve_ikpy(T, q0):
-                full = ikpy_chain.inverse_kinematics_frame(T, initial_position=np.r_[0.0, q0, 0.0])
-                return np.asarray(full[1:-1])
-
-            k = min(100, n_targets)
-            rows.append(run("ikpy (100 targets)", solve_ikpy, ours, Ts[:k], q0s[:k]) | dict(start=start, robot=name))
-    # batched throughput (all targets in one call, in parallel in Rust)
-    t0 = time.perf_counter()
-    sol = ours.ik(Ts, starts["random"], method="dls")
-    dt = (time.perf_counter() - t0) * 1e6 / n_targets
-    dp, do, inside = errors(ours, sol.q, Ts)
-    rows.append(dict(label="jointspace dls batched", success=100 * np.mean((dp < TOL) & (do < TOL) & inside), median=float("nan"), mean=dt, start="random", robot=name))
-    return rows
+        for label, solver, k in solvers:
+            yield run(label, solver, ours, Ts[:k], q0s[:k]) | dict(start=start, robot=name)
 
 
-def ikgeo_hp(ours: js.Robot, kind: str):
-    """IK-Geo's H (3, 6) and P (3, 7) from our frames at q = 0 (standard DH: axis i is z of
-    frame i-1 through its origin). IK-Geo wants the points of axes 4-6 at the wrist centre
-    (spherical) or of axes 5-6 at their intersection (three parallel)."""
-    F = ours.fk_all(np.zeros(ours.n))
-    H = np.stack([F[i][:3, 2] for i in range(6)], axis=1)
-    O = [F[i][:3, 3] for i in range(6)]
-    if kind == "spherical":
-        O[3] = O[4] = O[5] = F[4][:3, 3]
-    else:
-        O[4] = O[5] = F[5][:3, 3]
-    P = [O[0]] + [O[i] - O[i - 1] for i in range(1, 6)] + [F[6][:3, 3] - O[5]]
-    return H, np.stack(P, axis=1), F[6][:3, :3]
+# --- analytic -----------------------------------------------------------------------------
 
 
-def analytic_table(name: str, ours: js.Robot, theirs: rtb.DHRobot, n_targets: int, kind: str) -> list[dict]:
-    import eaik.IK_DH
-    import ik_geo
-
-    rng = np.random.default_rng(0)
-    lo, hi = ours.qlim[:, 0], ours.qlim[:, 1]
-    # unlimited copy so every branch counts: the peers ignore joint limits
-    rows_unlim = [dict(r, qlim=(-np.pi, np.pi)) for r in dh_rows(theirs)]
-    free = js.Robot.from_dh(rows_unlim, "standard", name=name + " ±180°")
-    q_true = rng.uniform(np.maximum(lo, -np.pi), np.minimum(hi, np.pi), size=(n_targets, 6))
-    Ts = free.fk(q_true)
-    out = []
-
-    def count(qs, T):
-        if len(qs) == 0:
-            return 0
-        qs = np.atleast_2d(np.asarray(qs, dtype=float))
-        qs = qs[np.all(np.isfinite(qs), axis=1)]
-        if len(qs) == 0:
-            return 0
-        dp, do, _ = errors(free, qs, np.broadcast_to(T, (len(qs), 4, 4)))
-        good = qs[(dp < TOL) & (do < TOL)]
-        distinct = []
-        for q in good:
-            if all(np.abs(np.angle(np.exp(1j * (q - d)))).max() > 1e-6 for d in distinct):
-                distinct.append(q)
-        return len(distinct)
-
-    ours_counts = [len(free.ik_all(T)) for T in Ts]
-    t = []
-    for T in Ts:
-        t0 = time.perf_counter()
-        free.ik_all(T)
-        t.append((time.perf_counter() - t0) * 1e6)
-    out.append(dict(label="jointspace ik_all", median=statistics.median(t), mean=float(np.mean(t)), all_found=100.0, solutions=float(np.mean(ours_counts)), robot=name))
-
-    # EAIK (standard DH)
-    alpha = np.array([l.alpha for l in theirs.links])
-    a = np.array([l.a for l in theirs.links])
-    d = np.array([l.d for l in theirs.links])
-    bot = eaik.IK_DH.DhRobot(alpha, a, d)
-    t, found = [], []
-    for T, n_ours in zip(Ts, ours_counts):
-        t0 = time.perf_counter()
-        sol = bot.IK(T)
-        t.append((time.perf_counter() - t0) * 1e6)
-        qs = [q for q, ls in zip(sol.Q, sol.is_LS) if not ls] if hasattr(sol, "is_LS") else list(sol.Q)
-        found.append(count(qs, T) >= n_ours)
-    out.append(dict(label="EAIK", median=statistics.median(t), mean=float(np.mean(t)), all_found=100 * np.mean(found), solutions=float("nan"), robot=name))
-
-    # ik-geo
-    H, P, RM = ikgeo_hp(free, kind)
-    geo = ik_geo.Robot.three_parallel(H.T.tolist(), P.T.tolist()) if kind == "three-parallel" else ik_geo.Robot.spherical_two_parallel(H.T.tolist(), P.T.tolist())
-    t, found = [], []
-    for T, n_ours in zip(Ts, ours_counts):
-        R = (T[:3, :3] @ RM.T).tolist()
-        p = T[:3, 3].tolist()
-        t0 = time.perf_counter()
-        sols = geo.get_ik(R, p)
-        t.append((time.perf_counter() - t0) * 1e6)
-        qs = [q for q, ls in sols if not ls]
-        found.append(count(qs, T) >= n_ours)
-    out.append(dict(label="ik-geo", median=statistics.median(t), mean=float(np.mean(t)), all_found=100 * np.mean(found), solutions=float("nan"), robot=name))
+def distinct_solutions(free: js.Robot, qs, T: np.ndarray) -> list[np.ndarray]:
+    """The FK-verified solutions among ``qs``, each once modulo 2π."""
+    qs = np.array([q for q in qs if np.all(np.isfinite(q))], dtype=float).reshape(-1, free.n)
+    if len(qs) == 0:
+        return []
+    dp, do, _ = errors(free, qs, np.broadcast_to(T, (len(qs), 4, 4)))
+    out: list[np.ndarray] = []
+    for q in qs[(dp < TOL) & (do < TOL)]:
+        if all(np.abs(np.angle(np.exp(1j * (q - d)))).max() > 1e-6 for d in out):
+            out.append(q)
     return out
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--targets", type=int, default=1000)
-    ap.add_argument("--analytic-only", action="store_true")
-    args = ap.parse_args()
-    try:
-        import ikpy.chain  # noqa: F401
+def analytic_rows(name: str, n_targets: int) -> list[dict]:
+    _, theirs = make_robot(name)
+    free = js.Robot.from_dh(dh_rows(theirs, (-np.pi, np.pi)), "standard", name=name + " ±180°")
+    Ts = free.fk(targets(free, n_targets, 0))
+    solvers = [("jointspace ik_all", (lambda T: T, lambda T: free.ik_all(T).q))]
+    kind = "spherical-two-parallel" if name == "puma560" else "three-parallel-two-intersecting"
+    for label, make in [("EAIK", lambda: peers.eaik_all(theirs)), ("ik-geo", lambda: peers.ikgeo_all(free, kind))]:
+        try:
+            solvers.append((label, make()))
+        except ImportError as e:
+            print(f"  skipped {label}: {e}")
+    found = {label: [] for label, _ in solvers}
+    times = {label: [] for label, _ in solvers}
+    for T in Ts:
+        for label, (prep, solve) in solvers:
+            target = prep(T)
+            t0 = time.perf_counter()
+            qs = solve(target)
+            times[label].append((time.perf_counter() - t0) * 1e6)
+            found[label].append(distinct_solutions(free, qs, T))
+    union = [len(distinct_solutions(free, [q for label in found for q in found[label][i]], T)) for i, T in enumerate(Ts)]
+    rows = []
+    for label in found:
+        counts = np.array([len(s) for s in found[label]])
+        rows.append(dict(robot=name, label=label, median=statistics.median(times[label]), mean=float(np.mean(times[label])), all_found=100 * np.mean(counts == union), solutions=counts.mean()))
+    return rows
 
-        have_ikpy = True
-    except ImportError:
-        have_ikpy = False
-    puma_rtb, ur5_rtb, panda_rtb = rtb.models.DH.Puma560(), rtb.models.DH.UR5(), rtb.models.DH.Panda()
-    for link in ur5_rtb.links:  # RTB's UR5 has no limits; the real arm turns ±360°
-        link.qlim = np.array([-2 * np.pi, 2 * np.pi])
-    robots = [("puma560", js.models.puma560(), puma_rtb), ("ur5", ours_from_rtb(ur5_rtb, "ur5"), ur5_rtb), ("panda", ours_from_rtb(panda_rtb, "panda"), panda_rtb)]
-    print(f"numeric IK, {args.targets} targets, success at {TOL:g} m / {TOL:g} rad inside the limits")
-    print(f"{'robot':<8} {'start':<7} {'solver':<24} {'success %':>9} {'median µs':>10} {'mean µs':>10}")
-    for name, ours, theirs in [] if args.analytic_only else robots:
-        for r in numeric_table(name, ours, theirs, args.targets):
-            print(f"{r['robot']:<8} {r['start']:<7} {r['label']:<24} {r['success']:>9.1f} {r['median']:>10.1f} {r['mean']:>10.1f}")
-    print()
+
+# --- batched ------------------------------------------------------------------------------
+
+
+def batched_worker(name: str, method: str, n: int) -> None:
+    """Print the best of three timings of one batched ``ik`` call as JSON (run in a subprocess)."""
+    ours, _ = make_robot(name)
+    Ts = ours.fk(targets(ours, n, 0))
+    q0s = targets(ours, n, 1)
+    best = float("inf")
+    for _ in range(3):
+        t0 = time.perf_counter()
+        sol = ours.ik(Ts, q0s, method=method)
+        best = min(best, time.perf_counter() - t0)
+    dp, do, inside = errors(ours, sol.q, Ts)
+    print(json.dumps(dict(us=best * 1e6 / n, success=100 * float(np.mean((dp < TOL) & (do < TOL) & inside)))))
+
+
+def batched_rows(name: str, n: int, threads: list[int]):
+    for method in ("auto", "dls"):
+        base = None
+        for k in threads:
+            env = dict(os.environ, RAYON_NUM_THREADS=str(k))
+            out = subprocess.run([sys.executable, os.path.abspath(__file__), "--batched-worker", name, method, str(n)], env=env, capture_output=True, text=True, check=True)
+            r = json.loads(out.stdout.strip().splitlines()[-1])
+            base = base or r["us"]
+            yield dict(robot=name, method=method, threads=k, us=r["us"], speedup=base / r["us"], success=r["success"])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--targets", type=int, default=1000)
+    ap.add_argument("--robots", default=",".join(ROBOTS), help="comma list of " + ", ".join(ROBOTS))
+    ap.add_argument("--analytic-only", action="store_true")
+    ap.add_argument("--skip-slow", action="store_true", help="leave out Pinocchio's Python CLIK loop and ikpy")
+    ap.add_argument("--batched-targets", type=int, default=10_000)
+    ap.add_argument("--threads", default="1,2", help="thread counts for the batched run (empty: skip it)")
+    ap.add_argument("--batched-worker", nargs=3, metavar=("ROBOT", "METHOD", "N"), help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.batched_worker:
+        name, method, n = args.batched_worker
+        return batched_worker(name, method, int(n))
+    warnings.simplefilter("ignore")  # RTB and ikpy warn on every call
+    robots = [r.strip() for r in args.robots.split(",") if r.strip()]
+    if not args.analytic_only:
+        print(f"numeric IK, {args.targets} targets, success at {TOL:g} m / {TOL:g} rad inside the limits")
+        print(f"{'robot':<8} {'start':<7} {'solver':<24} {'success %':>9} {'reached %':>9} {'median µs':>10} {'mean µs':>10} {'fail µs':>10}")
+        for name in robots:
+            for r in numeric_rows(name, args.skip_slow, args.targets):
+                print(f"{r['robot']:<8} {r['start']:<7} {r['label']:<24} {r['success']:>9.1f} {r['reached']:>9.1f} {r['median']:>10.1f} {r['mean']:>10.1f} {r['fail']:>10.1f}", flush=True)
+        print()
     print("analytic IK, every solution of one pose (joint limits ±180° so all branches count)")
     print(f"{'robot':<8} {'solver':<20} {'median µs':>10} {'mean µs':>10} {'all found %':>12} {'mean #':>7}")
-    for name, ours, theirs, kind in [("puma560", robots[0][1], puma_rtb, "spherical"), ("ur5", robots[1][1], ur5_rtb, "three-parallel")]:
-        for r in analytic_table(name, ours, theirs, min(args.targets, 1000), kind):
-            print(f"{r['robot']:<8} {r['label']:<20} {r['median']:>10.2f} {r['mean']:>10.2f} {r['all_found']:>12.1f} {r['solutions']:>7.2f}")
+    for name in [r for r in robots if r in ("puma560", "ur5")]:
+        for r in analytic_rows(name, min(args.targets, 1000)):
+            print(f"{r['robot']:<8} {r['label']:<20} {r['median']:>10.2f} {r['mean']:>10.2f} {r['all_found']:>12.1f} {r['solutions']:>7.2f}", flush=True)
+    threads = [int(k) for k in args.threads.split(",") if k.strip()]
+    if threads and not args.analytic_only:
+        print()
+        print(f"batched IK, {args.batched_targets} targets in one call (random starts), best of 3")
+        print(f"{'robot':<8} {'method':<7} {'threads':>7} {'µs/target':>10} {'speed-up':>9} {'success %':>9}")
+        for name in robots:
+            for r in batched_rows(name, args.batched_targets, threads):
+                print(f"{r['robot']:<8} {r['method']:<7} {r['threads']:>7} {r['us']:>10.2f} {r['speedup']:>9.2f} {r['success']:>9.1f}", flush=True)
 
 
 if __name__ == "__main__":
