@@ -128,7 +128,7 @@ def numeric_rows(name: str, skip_slow: bool, n_targets: int):
     peers.check_urdf(ours, urdf)
     solvers = [(f"jointspace {m}", (lambda T: T, lambda T, q0, m=m: ours.ik(T, q0, method=m).q), n_targets) for m in ("auto", "dls", "newton", "hybrid")]
     solvers += [(f"RTB {m}", peers.rtb_solver(theirs, m), n_targets) for m in ("ik_LM", "ik_NR", "ik_GN")]
-    optional = [("TRAC-IK", lambda: peers.tracik_solver(urdf), n_targets)]
+    optional = [("TRAC-IK", lambda: peers.tracik_solver(urdf, ours.qlim), n_targets)]
     if not skip_slow:
         optional += [("Pinocchio CLIK (docs)", lambda: peers.clik_solver(urdf), n_targets), (f"ikpy ({min(IKPY_TARGETS, n_targets)} targets)", lambda: peers.ikpy_solver(urdf, ours.n), IKPY_TARGETS)]
     for label, make, k in optional:

@@ -140,12 +140,15 @@ def rtb_solver(theirs, method: str):
 # --- TRAC-IK, Pinocchio, ikpy ------------------------------------------------------------
 
 
-def tracik_solver(urdf: str, timeout: float = 5e-3, eps: float = 5e-7):
+def tracik_solver(urdf: str, qlim: np.ndarray, timeout: float = 5e-3, eps: float = 5e-7):
     """TRAC-IK (pytracik), Speed mode, ``timeout`` s, ``eps`` per twist component (KDL checks
-    each of the six components, so 5e-7 keeps ‖e‖ under 1e-6); the seed is the start q."""
+    each of the six components, so 5e-7 keeps ‖e‖ under 1e-6); the seed is the start q;
+    ``qlim`` (n, 2) the joint limits in double precision."""
     import pytracik
 
     solver = pytracik.TRAC_IK("base_link", "tool", urdf, timeout, eps, pytracik.SolveType.Speed)
+    # pytracik reads the URDF limits in single precision (up to 1.2e-7 rad off): set them again
+    pytracik.set_joint_limits(solver, [float(v) for v in qlim[:, 0]], [float(v) for v in qlim[:, 1]])
 
     def prep(T):
         from scipy.spatial.transform import Rotation
