@@ -8,7 +8,7 @@ for every solver; "reached" drops the limit condition. Times are per call from P
 (perf_counter around the call only; a peer's target conversion, e.g. TRAC-IK's quaternion, is
 done before): median, mean, and mean of the failed calls. Solvers: ours (auto, dls, newton,
 hybrid; default tol 1e-10), RTB's C++ ik_LM/ik_NR/ik_GN (tol 5e-13 on ½‖e‖², joint limits on),
-TRAC-IK (Speed, 5 ms, eps 5e-7 a component), Pinocchio's documented CLIK loop (eps 1e-7,
+TRAC-IK (Speed, 5 ms, eps 5e-7 a component, limits re-set in double precision), Pinocchio's documented CLIK loop (eps 1e-7,
 IT_MAX 1000, DT 0.1, damp 1e-12, no limit handling), ikpy (first 100 targets only: slow).
 TRAC-IK, Pinocchio and ikpy read one URDF written from our model (checked against our FK).
 
@@ -16,8 +16,10 @@ Analytic: every solution of a pose on the Puma 560 and the UR5 (their DH tables 
 limits so every branch counts), ours vs EAIK vs ik-geo; a solution counts once (modulo 2π) if
 its FK is within 1e-6; "all found" = the solver found as many as all solvers together.
 
-Batched: ``robot.ik(Ts, q0s)`` on 10,000 targets in one call, run in a subprocess per thread
-count (RAYON_NUM_THREADS is read once), µs per target and the speed-up.
+Batched: ``robot.ik(Ts, q0s)`` on 10,000 targets in one call (methods auto and dls, random
+starts), in a subprocess per thread count (RAYON_NUM_THREADS is read once): wall and process
+CPU µs per target (best of 3) and the wall-clock speed-up over the first thread count. On a
+shared machine the speed-up is only as good as the idle cores; CPU / wall shows the cores used.
 
 Run: python benchmarks/bench_ik.py [--targets N] [--robots puma560,ur5,panda,iiwa]
 [--analytic-only] [--skip-slow] [--batched-targets N] [--threads 1,2]
@@ -194,13 +196,15 @@ def batched_worker(name: str, method: str, n: int) -> None:
     ours, _ = make_robot(name)
     Ts = ours.fk(targets(ours, n, 0))
     q0s = targets(ours, n, 1)
-    best = float("inf")
+    best, cpu = float("inf"), float("inf")
     for _ in range(3):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         sol = ours.ik(Ts, q0s, method=method)
-        best = min(best, time.perf_counter() - t0)
+        wall = time.perf_counter() - t0
+        if wall < best:
+            best, cpu = wall, time.process_time() - c0
     dp, do, inside = errors(ours, sol.q, Ts)
-    print(json.dumps(dict(us=best * 1e6 / n, success=100 * float(np.mean((dp < TOL) & (do < TOL) & inside)))))
+    print(json.dumps(dict(us=best * 1e6 / n, cpu=cpu * 1e6 / n, success=100 * float(np.mean((dp < TOL) & (do < TOL) & inside)))))
 
 
 def batched_rows(name: str, n: int, threads: list[int]):
@@ -211,7 +215,7 @@ def batched_rows(name: str, n: int, threads: list[int]):
             out = subprocess.run([sys.executable, os.path.abspath(__file__), "--batched-worker", name, method, str(n)], env=env, capture_output=True, text=True, check=True)
             r = json.loads(out.stdout.strip().splitlines()[-1])
             base = base or r["us"]
-            yield dict(robot=name, method=method, threads=k, us=r["us"], speedup=base / r["us"], success=r["success"])
+            yield dict(robot=name, method=method, threads=k, us=r["us"], cpu=r["cpu"], speedup=base / r["us"], success=r["success"])
 
 
 def main() -> None:
@@ -245,10 +249,10 @@ def main() -> None:
     if threads and not args.analytic_only:
         print()
         print(f"batched IK, {args.batched_targets} targets in one call (random starts), best of 3")
-        print(f"{'robot':<8} {'method':<7} {'threads':>7} {'µs/target':>10} {'speed-up':>9} {'success %':>9}")
+        print(f"{'robot':<8} {'method':<7} {'threads':>7} {'µs/target':>10} {'CPU µs/target':>14} {'speed-up':>9} {'success %':>9}")
         for name in robots:
             for r in batched_rows(name, args.batched_targets, threads):
-                print(f"{r['robot']:<8} {r['method']:<7} {r['threads']:>7} {r['us']:>10.2f} {r['speedup']:>9.2f} {r['success']:>9.1f}", flush=True)
+                print(f"{r['robot']:<8} {r['method']:<7} {r['threads']:>7} {r['us']:>10.2f} {r['cpu']:>14.2f} {r['speedup']:>9.2f} {r['success']:>9.1f}", flush=True)
 
 
 if __name__ == "__main__":
