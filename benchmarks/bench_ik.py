@@ -22,7 +22,7 @@ CPU µs per target (best of 3) and the wall-clock speed-up over the first thread
 shared machine the speed-up is only as good as the idle cores; CPU / wall shows the cores used.
 
 Run: python benchmarks/bench_ik.py [--targets N] [--robots puma560,ur5,panda,iiwa]
-[--analytic-only] [--skip-slow] [--batched-targets N] [--threads 1,2]
+[--analytic-only | --batched-only] [--skip-slow] [--batched-targets N] [--threads 1,2]
 """
 
 from __future__ import annotations
@@ -126,12 +126,16 @@ def numeric_rows(name: str, skip_slow: bool, n_targets: int):
     Ts = ours.fk(targets(ours, n_targets, 0))
     q = targets(ours, 3, 5)
     assert np.allclose(np.array([theirs.fkine(qi).A for qi in q]), ours.fk(q), atol=1e-9), f"RTB and our {name} disagree"
-    urdf = peers.urdf_of(ours)
-    peers.check_urdf(ours, urdf)
     solvers = [(f"jointspace {m}", (lambda T: T, lambda T, q0, m=m: ours.ik(T, q0, method=m).q), n_targets) for m in ("auto", "dls", "newton", "hybrid")]
     solvers += [(f"RTB {m}", peers.rtb_solver(theirs, m), n_targets) for m in ("ik_LM", "ik_NR", "ik_GN")]
-    optional = [("TRAC-IK", lambda: peers.tracik_solver(urdf, ours.qlim), n_targets)]
-    if not skip_slow:
+    urdf = peers.urdf_of(ours)
+    try:
+        peers.check_urdf(ours, urdf)
+    except ImportError as e:  # no Pinocchio: no check of the URDF, so no URDF peers
+        print(f"  skipped TRAC-IK, Pinocchio and ikpy (the URDF is checked with Pinocchio): {e}")
+        urdf = None
+    optional = [] if urdf is None else [("TRAC-IK", lambda: peers.tracik_solver(urdf, ours.qlim), n_targets)]
+    if urdf is not None and not skip_slow:
         optional += [("Pinocchio CLIK (docs)", lambda: peers.clik_solver(urdf), n_targets), (f"ikpy ({min(IKPY_TARGETS, n_targets)} targets)", lambda: peers.ikpy_solver(urdf, ours.n), IKPY_TARGETS)]
     for label, make, k in optional:
         try:
@@ -223,6 +227,7 @@ def main() -> None:
     ap.add_argument("--targets", type=int, default=1000)
     ap.add_argument("--robots", default=",".join(ROBOTS), help="comma list of " + ", ".join(ROBOTS))
     ap.add_argument("--analytic-only", action="store_true")
+    ap.add_argument("--batched-only", action="store_true")
     ap.add_argument("--skip-slow", action="store_true", help="leave out Pinocchio's Python CLIK loop and ikpy")
     ap.add_argument("--batched-targets", type=int, default=10_000)
     ap.add_argument("--threads", default="1,2", help="thread counts for the batched run (empty: skip it)")
@@ -233,21 +238,22 @@ def main() -> None:
         return batched_worker(name, method, int(n))
     warnings.simplefilter("ignore")  # RTB and ikpy warn on every call
     robots = [r.strip() for r in args.robots.split(",") if r.strip()]
-    if not args.analytic_only:
+    if not (args.analytic_only or args.batched_only):
         print(f"numeric IK, {args.targets} targets, success at {TOL:g} m / {TOL:g} rad inside the limits")
         print(f"{'robot':<8} {'start':<7} {'solver':<24} {'success %':>9} {'reached %':>9} {'median µs':>10} {'mean µs':>10} {'fail µs':>10}")
         for name in robots:
             for r in numeric_rows(name, args.skip_slow, args.targets):
                 print(f"{r['robot']:<8} {r['start']:<7} {r['label']:<24} {r['success']:>9.1f} {r['reached']:>9.1f} {r['median']:>10.1f} {r['mean']:>10.1f} {r['fail']:>10.1f}", flush=True)
         print()
-    print("analytic IK, every solution of one pose (joint limits ±180° so all branches count)")
-    print(f"{'robot':<8} {'solver':<20} {'median µs':>10} {'mean µs':>10} {'all found %':>12} {'mean #':>7}")
-    for name in [r for r in robots if r in ("puma560", "ur5")]:
-        for r in analytic_rows(name, min(args.targets, 1000)):
-            print(f"{r['robot']:<8} {r['label']:<20} {r['median']:>10.2f} {r['mean']:>10.2f} {r['all_found']:>12.1f} {r['solutions']:>7.2f}", flush=True)
+    if not args.batched_only:
+        print("analytic IK, every solution of one pose (joint limits ±180° so all branches count)")
+        print(f"{'robot':<8} {'solver':<20} {'median µs':>10} {'mean µs':>10} {'all found %':>12} {'mean #':>7}")
+        for name in [r for r in robots if r in ("puma560", "ur5")]:
+            for r in analytic_rows(name, min(args.targets, 1000)):
+                print(f"{r['robot']:<8} {r['label']:<20} {r['median']:>10.2f} {r['mean']:>10.2f} {r['all_found']:>12.1f} {r['solutions']:>7.2f}", flush=True)
+        print()
     threads = [int(k) for k in args.threads.split(",") if k.strip()]
     if threads and not args.analytic_only:
-        print()
         print(f"batched IK, {args.batched_targets} targets in one call (random starts), best of 3")
         print(f"{'robot':<8} {'method':<7} {'threads':>7} {'µs/target':>10} {'CPU µs/target':>14} {'speed-up':>9} {'success %':>9}")
         for name in robots:
