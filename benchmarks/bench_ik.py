@@ -8,9 +8,12 @@ for every solver; "reached" drops the limit condition. Times are per call from P
 (perf_counter around the call only; a peer's target conversion, e.g. TRAC-IK's quaternion, is
 done before): median, mean, and mean of the failed calls. Solvers: ours (auto, dls, newton,
 hybrid; default tol 1e-10), RTB's C++ ik_LM/ik_NR/ik_GN (tol 5e-13 on ½‖e‖², joint limits on),
-TRAC-IK (Speed, 5 ms, eps 5e-7 a component, limits re-set in double precision), Pinocchio's documented CLIK loop (eps 1e-7,
-IT_MAX 1000, DT 0.1, damp 1e-12, no limit handling), ikpy (first 100 targets only: slow).
-TRAC-IK, Pinocchio and ikpy read one URDF written from our model (checked against our FK).
+TRAC-IK (Speed, 5 ms, eps 5e-7 a component, limits re-set in double precision), Pinocchio's
+documented CLIK loop (eps 1e-7, IT_MAX 1000, DT 0.1, damp 1e-12, no limit handling), ikpy
+(orientation "all", tol 1e-12; first 100 targets only: slow). TRAC-IK, Pinocchio and ikpy read
+one URDF written from our model (its Pinocchio FK checked against ours to 1e-9). The Puma 560
+and the iiwa are our zoo models (RTB: its Puma560, and for the iiwa a DHRobot built from our
+table); the UR5 and the Panda are RTB's DH models (ours built from their tables); FK agree.
 
 Analytic: every solution of a pose on the Puma 560 and the UR5 (their DH tables with ±180°
 limits so every branch counts), ours vs EAIK vs ik-geo; a solution counts once (modulo 2π) if
