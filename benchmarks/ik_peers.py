@@ -254,6 +254,10 @@ def ikgeo_all(free: js.Robot, kind: str):
     P = [O[0]] + [O[i] - O[i - 1] for i in range(1, 6)] + [F[6][:3, 3] - O[5]]
     geo = ctor(np.array(H).tolist(), np.array(P).tolist())
     R_tool0 = F[6][:3, :3]
+    q = np.random.default_rng(7).uniform(-np.pi, np.pi, 6)
+    R, p = geo.forward_kinematics(q.tolist())
+    T = free.fk(q)
+    assert np.allclose(np.array(R).T, T[:3, :3] @ R_tool0.T, atol=1e-9) and np.allclose(p, T[:3, 3], atol=1e-9), "ik-geo's kinematics disagree with ours"
 
     def prep(T):
         return (T[:3, :3] @ R_tool0.T).T.tolist(), T[:3, 3].tolist()
