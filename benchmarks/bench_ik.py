@@ -24,7 +24,7 @@ starts), in a subprocess per thread count (RAYON_NUM_THREADS is read once): wall
 CPU µs per target (best of 3) and the wall-clock speed-up over the first thread count. On a
 shared machine the speed-up is only as good as the idle cores; CPU / wall shows the cores used.
 
-Run: python benchmarks/bench_ik.py [--targets N] [--robots puma560,ur5,panda,iiwa]
+The peers: ``pip install -e '.[bench]'``. Run: python benchmarks/bench_ik.py [--targets N] [--robots puma560,ur5,panda,iiwa]
 [--analytic-only | --batched-only] [--skip-slow] [--batched-targets N] [--threads 1,2]
 """
 

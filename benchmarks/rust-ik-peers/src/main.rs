@@ -2,8 +2,9 @@
 //! crate (Elias & Wen's IK-Geo, Rust port) on the Puma 560 and the UR5, on the same 1,000
 //! poses (FK of joint vectors uniform in ±π, seed 7), in one run.
 //!
-//! ik-geo gets the arm as IK-Geo wants it: joint axes H and offsets P at q = 0 (taken from
-//! jointspace's own geometry), and the pose as (R_T R_Mᵀ, p_T). Its answers are checked with
+//! ik-geo gets the arm as IK-Geo wants it (its solvers for a spherical wrist with axes 1, 2
+//! meeting, and for axes 2, 3, 4 parallel with axes 5, 6 meeting): joint axes H and offsets P
+//! at q = 0 (from jointspace's own geometry), and the pose as (R_T R_Mᵀ, p_T). Its answers are checked with
 //! jointspace's forward kinematics; a pose counts as "all found" when a solver returns every
 //! distinct solution the other finds. Per pose: the median over repeated calls; reported: the
 //! median and mean over poses, in µs.
@@ -15,7 +16,7 @@ use ik_geo::robot::IKSolver;
 use jointspace::ik::{self, Family, Geometry, IkOptions};
 use jointspace::kinematics::forward_kinematics;
 use jointspace::model::{zoo, DhConvention, DhRow, DhTable, Model};
-use jointspace::spatial::Pose;
+use jointspace::spatial::{axis_angle::rotation_log, Pose};
 use jointspace::Data;
 
 const POSES: usize = 1000;
@@ -74,8 +75,8 @@ fn ik_geo_robot(g: &Geometry, family: &Family) -> (ik_geo::robot::Robot, na32::M
     p[6] = v(g.tool.translation.vector - o[5]);
     let p = ik_geo::inverse_kinematics::auxiliary::Matrix3x7::from_columns(&p);
     let robot = match family {
-        Family::SphericalWrist { .. } => ik_geo::robot::spherical_two_parallel(h, p),
-        _ => ik_geo::robot::three_parallel(h, p),
+        Family::SphericalWrist { .. } => ik_geo::robot::spherical_two_intersecting(h, p),
+        _ => ik_geo::robot::three_parallel_two_intersecting(h, p),
     };
     let m = g.tool.rotation.matrix();
     (robot, na32::Matrix3::from_fn(|r, c| m[(r, c)]))
@@ -84,7 +85,7 @@ fn ik_geo_robot(g: &Geometry, family: &Family) -> (ik_geo::robot::Robot, na32::M
 fn pose_error(model: &Model, data: &mut Data, q: &[f64], target: &Pose) -> (f64, f64) {
     forward_kinematics(model, data, q).expect("finite q");
     let dp = (data.tool_pose.translation.vector - target.translation.vector).norm();
-    let dr = (target.rotation.inverse() * data.tool_pose.rotation).angle();
+    let dr = rotation_log(&(target.rotation.inverse() * data.tool_pose.rotation)).norm();
     (dp, dr)
 }
 
