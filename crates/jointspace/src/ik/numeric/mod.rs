@@ -87,6 +87,8 @@ pub(crate) struct Ctx<'a> {
     pub b: Buffers,
     /// LM damping state, carried between iterations.
     pub lambda: f64,
+    /// J W Jᵀ of the current Jacobian ([`step::gram`]), set by each linearisation.
+    pub gram: step::Mat6,
 }
 
 /// What a step did.
@@ -114,7 +116,7 @@ impl Ctx<'_> {
         let _ = jacobian(self.model, self.data, q.as_slice(), ReferenceFrame::Aligned);
         self.b.q = q;
         let r = residual(self.target, &self.data.tool_pose, &self.w);
-        self.orientation_rows(&r);
+        self.finish_linearization(&r);
         r
     }
 
@@ -133,8 +135,14 @@ impl Ctx<'_> {
             self.data.jacobian.fixed_view_mut::<3, 1>(3, k).copy_from(&w);
         }
         let r = residual(self.target, &self.data.tool_pose, &self.w);
-        self.orientation_rows(&r);
+        self.finish_linearization(&r);
         r
+    }
+
+    /// After a new Jacobian: its exact orientation rows and its Gram matrix J W Jᵀ.
+    fn finish_linearization(&mut self, r: &Residual) {
+        self.orientation_rows(r);
+        self.gram = step::gram(&self.data.jacobian, &self.w);
     }
 
     /// Turns the angular rows J_ω of the Jacobian into the exact derivative of the orientation
@@ -221,7 +229,7 @@ pub(crate) fn solve(model: &Model, data: &mut Data, target: &Pose, q0: Option<&[
     let reach = data.ik.reach;
     // every joint moves the tool (a serial chain), so Jacobian columns need no support test
     let serial = model.joints().iter().enumerate().all(|(i, j)| j.parent == i.checked_sub(1));
-    let mut ctx = Ctx { model, data, target, w, m, b, lambda: 0.0 };
+    let mut ctx = Ctx { model, data, target, w, m, b, lambda: 0.0, gram: [[0.0; 6]; 6] };
     let max_iterations = opts.max_iterations.unwrap_or(match method {
         IkMethod::Gradient => 2000,
         IkMethod::Hybrid => 200,

@@ -48,10 +48,13 @@ pub(crate) fn polish(ctx: &mut Ctx, r: Residual, opts: &IkOptions, serial: bool,
         ctx.evaluate_trial();
         ctx.accept();
         *iterations += 1;
+        let previous = r.cost;
         r = if serial { ctx.linearize_at_current_frames() } else { ctx.linearize() };
         if !converged(&r) {
             invalid += 1;
-            if invalid == MAX_INVALID {
+            // off the tolerances the iteration must contract towards the solution set; if the
+            // task error grows instead, the reference is too far for a local refinement
+            if invalid == MAX_INVALID || (invalid > 1 && r.cost >= previous) {
                 break;
             }
             continue;

@@ -2,16 +2,18 @@
 //! inside the joint limits (shared by Newton, LM and the null-space polish). The normal
 //! equations are at most 6×6 and solved by a Cholesky factorisation on the stack.
 
-use nalgebra::{DVector, Matrix6xX, Vector6};
+use nalgebra::{Matrix6xX, Vector6};
 
 use super::{limits, Ctx};
 
 /// A symmetric 6×6 matrix (row-major); the Cholesky factor L replaces its lower triangle.
-type Mat6 = [[f64; 6]; 6];
+pub(crate) type Mat6 = [[f64; 6]; 6];
 
 /// In-place Cholesky factorisation A = L Lᵀ of the symmetric positive definite `a` (lower
-/// triangle read and overwritten); false if a pivot is not positive.
-fn cholesky(a: &mut Mat6) -> bool {
+/// triangle read and overwritten); returns the reciprocals of L's diagonal, or `None` if a
+/// pivot is not positive.
+fn cholesky(a: &mut Mat6) -> Option<[f64; 6]> {
+    let mut inv = [0.0; 6];
     for i in 0..6 {
         for j in 0..=i {
             let mut s = a[i][j];
@@ -20,93 +22,106 @@ fn cholesky(a: &mut Mat6) -> bool {
             }
             if i == j {
                 if !(s > 0.0) {
-                    return false;
+                    return None;
                 }
-                a[i][i] = s.sqrt();
+                let d = s.sqrt();
+                a[i][i] = d;
+                inv[i] = 1.0 / d;
             } else {
-                a[i][j] = s / a[j][j];
+                a[i][j] = s * inv[j];
             }
         }
     }
-    true
+    Some(inv)
 }
 
-/// x = (L Lᵀ)⁻¹ b for the factor of [`cholesky`].
-fn solve(l: &Mat6, b: &[f64; 6]) -> [f64; 6] {
+/// x = (L Lᵀ)⁻¹ b for the factor of [`cholesky`] (`inv`: its reciprocal diagonal).
+fn solve(l: &Mat6, inv: &[f64; 6], b: &[f64; 6]) -> [f64; 6] {
     let mut y = [0.0; 6];
     for i in 0..6 {
         let mut s = b[i];
         for k in 0..i {
             s -= l[i][k] * y[k];
         }
-        y[i] = s / l[i][i];
+        y[i] = s * inv[i];
     }
     for i in (0..6).rev() {
         let mut s = y[i];
         for k in i + 1..6 {
             s -= l[k][i] * y[k];
         }
-        y[i] = s / l[i][i];
+        y[i] = s * inv[i];
     }
     y
 }
 
-/// Column k of J (6 entries, column-major storage).
-fn column(j: &Matrix6xX<f64>, k: usize) -> &[f64] {
-    &j.as_slice()[6 * k..6 * k + 6]
+/// Column k of J (6 entries, column-major storage), rows weighted by `w`.
+#[inline]
+fn column(j: &[f64], w: &[f64; 6], k: usize) -> [f64; 6] {
+    let c = &j[6 * k..6 * k + 6];
+    [w[0] * c[0], w[1] * c[1], w[2] * c[2], w[3] * c[3], w[4] * c[4], w[5] * c[5]]
+}
+
+/// G = J W Jᵀ (6×6; `w` the 0/1 row weights), the Gram matrix every step of one linearisation
+/// starts from.
+pub(crate) fn gram(j: &Matrix6xX<f64>, w: &[f64; 6]) -> Mat6 {
+    let js = j.as_slice();
+    let mut g: Mat6 = [[0.0; 6]; 6];
+    for k in 0..j.ncols() {
+        let c = column(js, w, k);
+        for r in 0..6 {
+            for s in 0..6 {
+                g[r][s] += c[r] * c[s];
+            }
+        }
+    }
+    g
 }
 
 /// Solves the damped normal equations for the step dq into `dq`, over the joints whose column
 /// weight `cols[k]` is 1 (0 locks joint k: dq_k = 0): with J_c = J diag(cols),
 /// dq = J_cᵀ(J_c J_cᵀ + λI)⁻¹ e when n ≥ m (the minimum-norm step, J⁺e at λ = 0), else
 /// dq = (J_cᵀJ_c + λI)⁻¹ J_cᵀ e (least squares). Rows of J and e are weighted by `w` (0 or 1;
-/// e is already weighted). Adds the null-space motion (I − J_c⁺J_c) z over the free joints
-/// when n > m and `z` is given. Returns false if singular.
+/// e is already weighted); `g` is [`gram`] of J. Adds the null-space motion
+/// (I − J_c⁺J_c) z over the free joints when n > m and `z` is given. Returns false if singular.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn damped_step(j: &Matrix6xX<f64>, w: &[f64; 6], m: usize, e: &Vector6<f64>, lambda: f64, cols: &DVector<f64>, dq: &mut DVector<f64>, z: Option<&DVector<f64>>) -> bool {
+pub(crate) fn damped_step(j: &Matrix6xX<f64>, g: &Mat6, w: &[f64; 6], m: usize, e: &Vector6<f64>, lambda: f64, cols: &[f64], dq: &mut [f64], z: Option<&[f64]>) -> bool {
     let n = j.ncols();
+    let js = j.as_slice();
     let mut a: Mat6 = [[0.0; 6]; 6];
     if n >= m {
-        // A = J_c W Jᵀ_c + λI (masked rows: identity), 6×6
-        for k in 0..n {
-            if cols[k] == 0.0 {
-                continue;
-            }
-            let c = column(j, k);
+        // A = J_c W J_cᵀ + λI (masked rows: identity): G less the locked columns
+        a = *g;
+        for k in (0..n).filter(|&k| cols[k] == 0.0) {
+            let c = column(js, w, k);
             for r in 0..6 {
-                let v = w[r] * c[r];
-                for s in 0..=r {
-                    a[r][s] += v * w[s] * c[s];
+                for s in 0..6 {
+                    a[r][s] -= c[r] * c[s];
                 }
             }
         }
         for r in 0..6 {
             a[r][r] += if w[r] == 0.0 { 1.0 } else { lambda };
         }
-        if !cholesky(&mut a) {
-            return false;
-        }
-        let y = solve(&a, &[e[0], e[1], e[2], e[3], e[4], e[5]]);
-        for k in 0..n {
-            let c = column(j, k);
-            let s: f64 = (0..6).map(|r| w[r] * c[r] * y[r]).sum();
-            dq[k] = cols[k] * s;
+        let Some(inv) = cholesky(&mut a) else { return false };
+        let y = solve(&a, &inv, &[e[0], e[1], e[2], e[3], e[4], e[5]]);
+        for (k, (d, &ck)) in dq.iter_mut().zip(cols).enumerate() {
+            let c = column(js, w, k);
+            *d = ck * (c[0] * y[0] + c[1] * y[1] + c[2] * y[2] + c[3] * y[3] + c[4] * y[4] + c[5] * y[5]);
         }
         if let (Some(z), true) = (z, n > m) {
             // (I − J_c⁺J_c) z = z − J_cᵀ (J_c J_cᵀ + λI)⁻¹ J_c z, on the free joints
             let mut jz = [0.0; 6];
-            for k in 0..n {
-                let c = column(j, k);
-                let zk = cols[k] * z[k];
+            for (k, (&zk, &ck)) in z.iter().zip(cols).enumerate() {
+                let c = column(js, w, k);
                 for r in 0..6 {
-                    jz[r] += w[r] * c[r] * zk;
+                    jz[r] += c[r] * ck * zk;
                 }
             }
-            let y = solve(&a, &jz);
-            for k in 0..n {
-                let c = column(j, k);
-                let s: f64 = (0..6).map(|r| w[r] * c[r] * y[r]).sum();
-                dq[k] += cols[k] * (z[k] - s);
+            let y = solve(&a, &inv, &jz);
+            for (k, ((d, &zk), &ck)) in dq.iter_mut().zip(z).zip(cols).enumerate() {
+                let c = column(js, w, k);
+                *d += ck * (zk - (c[0] * y[0] + c[1] * y[1] + c[2] * y[2] + c[3] * y[3] + c[4] * y[4] + c[5] * y[5]));
             }
         }
         true
@@ -121,21 +136,19 @@ pub(crate) fn damped_step(j: &Matrix6xX<f64>, w: &[f64; 6], m: usize, e: &Vector
                 a[p][p] = 1.0;
                 continue;
             }
-            let cp = column(j, p);
+            let cp = column(js, w, p);
             for c in 0..=p {
                 if cols[c] == 0.0 {
                     continue;
                 }
-                let cc = column(j, c);
-                a[p][c] = (0..6).map(|r| w[r] * cp[r] * cc[r]).sum();
+                let cc = column(js, w, c);
+                a[p][c] = (0..6).map(|r| cp[r] * cc[r]).sum();
             }
             a[p][p] += lambda;
-            rhs[p] = (0..6).map(|r| w[r] * cp[r] * e[r]).sum();
+            rhs[p] = (0..6).map(|r| cp[r] * e[r]).sum();
         }
-        if !cholesky(&mut a) {
-            return false;
-        }
-        let x = solve(&a, &rhs);
+        let Some(inv) = cholesky(&mut a) else { return false };
+        let x = solve(&a, &inv, &rhs);
         for k in 0..n {
             dq[k] = cols[k] * x[k];
         }
@@ -158,8 +171,8 @@ pub(crate) fn bounded_step(ctx: &mut Ctx, e: &Vector6<f64>, lambda: f64, use_z: 
     b.cols.fill(1.0);
     let mut rest = *e;
     for _ in 0..=n {
-        let z = if use_z { Some(&b.z) } else { None };
-        if !damped_step(j, &ctx.w, ctx.m, &rest, lambda, &b.cols, &mut b.dq, z) {
+        let z = if use_z { Some(b.z.as_slice()) } else { None };
+        if !damped_step(j, &ctx.gram, &ctx.w, ctx.m, &rest, lambda, b.cols.as_slice(), b.dq.as_mut_slice(), z) {
             return false;
         }
         let mut locked_any = false;
@@ -178,9 +191,9 @@ pub(crate) fn bounded_step(ctx: &mut Ctx, e: &Vector6<f64>, lambda: f64, use_z: 
                     b.dq[k] = moved;
                     b.cols[k] = 0.0;
                     // e ← e − J_k Δq_k: the task part the locked joint still does
-                    let c = column(j, k);
+                    let c = column(j.as_slice(), &ctx.w, k);
                     for r in 0..6 {
-                        rest[r] -= ctx.w[r] * c[r] * moved;
+                        rest[r] -= c[r] * moved;
                     }
                     locked_any = true;
                 }
