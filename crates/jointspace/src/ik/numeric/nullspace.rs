@@ -17,6 +17,11 @@ const MAX_ITERATIONS: usize = 12;
 /// solution is then too far from the reference for a local refinement).
 const MAX_INVALID: usize = 6;
 
+/// Longest first polish step (rad or m, joint space): beyond it the linearisation cannot
+/// carry the null-space motion (the task error it causes takes more iterations to remove
+/// than the polish may spend), so a reference that far is left alone.
+const LOCAL_RADIUS: f64 = 1.0;
+
 /// Step norm, relative to ‖k (q_r − q)‖, below which the polish has converged: the
 /// null-space projection of the objective's gradient is then that small.
 const STEP_TOL: f64 = 1e-6;
@@ -32,7 +37,7 @@ pub(crate) fn polish(ctx: &mut Ctx, r: Residual, opts: &IkOptions, serial: bool,
     let mut best_d = distance2(ctx);
     let mut r = r;
     let mut invalid = 0;
-    for _ in 0..MAX_ITERATIONS {
+    for iteration in 0..MAX_ITERATIONS {
         for i in 0..ctx.b.z.len() {
             ctx.b.z[i] = gain * (ctx.b.reference[i] - ctx.b.q[i]);
         }
@@ -44,6 +49,9 @@ pub(crate) fn polish(ctx: &mut Ctx, r: Residual, opts: &IkOptions, serial: bool,
         let step = ctx.b.dq.norm();
         if !step.is_finite() || (invalid == 0 && step < STEP_TOL * (1.0 + ctx.b.z.norm())) {
             break;
+        }
+        if iteration == 0 && step > LOCAL_RADIUS {
+            break; // the nearest solution is beyond a local refinement's reach
         }
         ctx.evaluate_trial();
         ctx.accept();
