@@ -106,16 +106,16 @@ impl PyModel {
     #[pyo3(signature = (target, q0 = None, tol_position = 1e-10, tol_orientation = 1e-10))]
     fn _ik_all<'py>(&mut self, py: Python<'py>, target: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, tol_position: f64, tol_orientation: f64) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, usize)> {
         let n = self.model.dof();
-        let t = f64_array(target, "target")?;
-        let t = t.readonly();
-        let pose = read_pose(t.as_slice()?, "target").py()?;
-        let q0 = match q0 {
-            Some(q) => Some(f64_array(q, "q0")?),
-            None => None,
-        };
-        let q0 = q0.as_ref().map(|a| a.readonly());
+        let t = f64_array(target, "T")?;
+        if t.shape() != [4, 4] {
+            let dims: Vec<String> = t.shape().iter().map(usize::to_string).collect();
+            return Err(exception("ShapeError", format!("T has shape ({}), expected (4, 4): ik_all solves one pose", dims.join(", "))));
+        }
+        let q0 = q0.map(|q| f64_array(q, "q0")).transpose()?;
+        // SAFETY: the GIL is held for the whole call, so no Python code can write the arrays.
+        let pose = read_pose(unsafe { t.as_slice()? }, "T").py()?;
         let q0_slice = match &q0 {
-            Some(a) => Some(a.as_slice()?),
+            Some(a) => Some(unsafe { a.as_slice()? }),
             None => None,
         };
         let opts = IkOptions { tol_position, tol_orientation, ..IkOptions::default() };
