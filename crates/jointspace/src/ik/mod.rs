@@ -96,11 +96,13 @@ pub struct IkOptions {
     /// false, false]` is a position-only task. Default: all six.
     pub mask: [bool; 6],
     /// Redundancy resolution for redundant tasks (n > m): once converged, q moves towards `q0`
-    /// (or the joint centres without one) in the null space of J while the task holds, to the
-    /// solution locally nearest it (a few polish iterations; only iterates that meet the
-    /// tolerances are kept, so it never costs a solution). The value is the fraction of the
-    /// null-space step per iteration: 1 (default) the full Gauss–Newton step, values in (0, 1)
-    /// shorter steps (values above 1 count as 1), 0 turns it off.
+    /// (or the joint centres without one, each clamped into the limits) in the null space of J
+    /// while the task holds, to the solution locally nearest it (at most 12 polish iterations;
+    /// only iterates that meet the tolerances are kept, so it never costs a solution; a
+    /// reference whose first null-space step is longer than 1 rad (or m) is out of a local
+    /// refinement's reach and left alone). The value is the fraction of the null-space step
+    /// per iteration: 1 (default) the full Gauss–Newton step, values in (0, 1) shorter steps
+    /// (values above 1 count as 1), 0 turns it off.
     pub nullspace_gain: f64,
 }
 

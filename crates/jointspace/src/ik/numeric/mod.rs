@@ -365,7 +365,7 @@ mod tests {
         let target = data.tool_pose;
         let q = [0.1, 0.2, 0.3, -1.0, 0.5, 1.0, 0.7];
         let d = [0.3, -0.2, 0.5, 0.1, -0.4, 0.2, 0.6];
-        let mut ctx = Ctx { model: &model, data: &mut data, target: &target, w: [1.0; 6], m: 6, b: Buffers::new(7), lambda: 0.0 };
+        let mut ctx = Ctx { model: &model, data: &mut data, target: &target, w: [1.0; 6], m: 6, b: Buffers::new(7), lambda: 0.0, gram: [[0.0; 6]; 6] };
         ctx.b.q.copy_from_slice(&q);
         let r = ctx.linearize();
         assert!(r.orientation > 1.0, "the test needs a large orientation error, got {}", r.orientation);
@@ -378,5 +378,38 @@ mod tests {
         };
         let numeric = (at(h) - at(-h)) / (2.0 * h);
         assert!((numeric + jd).norm() < 1e-7 * jd.norm(), "de/ds = {numeric:?}, −J d = {:?}", -jd);
+    }
+
+    /// The bounded step stays inside the limits and still solves the linearised task of a
+    /// redundant arm exactly (J dq = e at λ = 0): the joint it locks at its limit hands its
+    /// share to the others, where clamping the free step would leave part of e undone.
+    #[test]
+    fn bounded_step_keeps_the_limits_and_the_linear_task() {
+        let model = zoo::panda().unwrap();
+        let mut data = Data::new(&model);
+        let target = Pose::identity();
+        let mut ctx = Ctx { model: &model, data: &mut data, target: &target, w: [1.0; 6], m: 6, b: Buffers::new(7), lambda: 0.0, gram: [[0.0; 6]; 6] };
+        let upper = model.joints()[0].limits.upper;
+        ctx.b.q.copy_from_slice(&[upper - 0.01, 0.3, -0.1, -1.5, 0.4, 1.5, 0.3]);
+        ctx.linearize();
+        // a task motion that mostly wants joint 1 (index 0) to move up by 0.05 rad
+        let d = DVector::from_row_slice(&[0.05, -0.002, 0.003, 0.005, 0.001, -0.004, 0.002]);
+        let e: Vector6<f64> = (&ctx.data.jacobian * &d).fixed_rows::<6>(0).into_owned();
+        let mut free = DVector::zeros(7);
+        assert!(step::damped_step(&ctx.data.jacobian, &ctx.gram, &ctx.w, 6, &e, 0.0, DVector::from_element(7, 1.0).as_slice(), free.as_mut_slice(), None));
+        assert!(ctx.b.q[0] + free[0] > upper, "the free step must cross the limit for this test");
+        assert!(bounded_step(&mut ctx, &e, 0.0, false));
+        for (k, j) in model.joints().iter().enumerate() {
+            assert!(ctx.b.trial[k] >= j.limits.lower && ctx.b.trial[k] <= j.limits.upper);
+        }
+        assert_eq!(ctx.b.trial[0], upper);
+        let moved = &ctx.b.trial - &ctx.b.q;
+        let achieved = &ctx.data.jacobian * &moved;
+        assert!((achieved - DVector::from_column_slice(e.as_slice())).norm() < 1e-9 * e.norm());
+        // clamping the free step instead misses the task
+        let mut clamped = &ctx.b.q + &free;
+        limits::project_into_limits(&model, clamped.as_mut_slice());
+        let missed = &ctx.data.jacobian * (clamped - &ctx.b.q) - DVector::from_column_slice(e.as_slice());
+        assert!(missed.norm() > 1e-3 * e.norm());
     }
 }
