@@ -13,46 +13,79 @@ pub(crate) type Mat6 = [[f64; 6]; 6];
 /// triangle read and overwritten); returns the reciprocals of L's diagonal, or `None` if a
 /// pivot is not positive.
 fn cholesky(a: &mut Mat6) -> Option<[f64; 6]> {
+    // unrolled (the loops' variable bounds cost more than the arithmetic):
+    // L_jj = √(A_jj − Σ_{k<j} L_jk²), L_ij = (A_ij − Σ_{k<j} L_ik L_jk) / L_jj
     let mut inv = [0.0; 6];
-    for i in 0..6 {
-        for j in 0..=i {
-            let mut s = a[i][j];
-            for k in 0..j {
-                s -= a[i][k] * a[j][k];
-            }
-            if i == j {
-                if !(s > 0.0) {
-                    return None;
-                }
-                let d = s.sqrt();
-                a[i][i] = d;
-                inv[i] = 1.0 / d;
-            } else {
-                a[i][j] = s * inv[j];
-            }
-        }
+    let d = a[0][0];
+    if !(d > 0.0) {
+        return None;
     }
+    a[0][0] = d.sqrt();
+    inv[0] = 1.0 / a[0][0];
+    a[1][0] *= inv[0];
+    let d = a[1][1] - a[1][0] * a[1][0];
+    if !(d > 0.0) {
+        return None;
+    }
+    a[1][1] = d.sqrt();
+    inv[1] = 1.0 / a[1][1];
+    a[2][0] *= inv[0];
+    a[2][1] = (a[2][1] - a[2][0] * a[1][0]) * inv[1];
+    let d = a[2][2] - a[2][0] * a[2][0] - a[2][1] * a[2][1];
+    if !(d > 0.0) {
+        return None;
+    }
+    a[2][2] = d.sqrt();
+    inv[2] = 1.0 / a[2][2];
+    a[3][0] *= inv[0];
+    a[3][1] = (a[3][1] - a[3][0] * a[1][0]) * inv[1];
+    a[3][2] = (a[3][2] - a[3][0] * a[2][0] - a[3][1] * a[2][1]) * inv[2];
+    let d = a[3][3] - a[3][0] * a[3][0] - a[3][1] * a[3][1] - a[3][2] * a[3][2];
+    if !(d > 0.0) {
+        return None;
+    }
+    a[3][3] = d.sqrt();
+    inv[3] = 1.0 / a[3][3];
+    a[4][0] *= inv[0];
+    a[4][1] = (a[4][1] - a[4][0] * a[1][0]) * inv[1];
+    a[4][2] = (a[4][2] - a[4][0] * a[2][0] - a[4][1] * a[2][1]) * inv[2];
+    a[4][3] = (a[4][3] - a[4][0] * a[3][0] - a[4][1] * a[3][1] - a[4][2] * a[3][2]) * inv[3];
+    let d = a[4][4] - a[4][0] * a[4][0] - a[4][1] * a[4][1] - a[4][2] * a[4][2] - a[4][3] * a[4][3];
+    if !(d > 0.0) {
+        return None;
+    }
+    a[4][4] = d.sqrt();
+    inv[4] = 1.0 / a[4][4];
+    a[5][0] *= inv[0];
+    a[5][1] = (a[5][1] - a[5][0] * a[1][0]) * inv[1];
+    a[5][2] = (a[5][2] - a[5][0] * a[2][0] - a[5][1] * a[2][1]) * inv[2];
+    a[5][3] = (a[5][3] - a[5][0] * a[3][0] - a[5][1] * a[3][1] - a[5][2] * a[3][2]) * inv[3];
+    a[5][4] = (a[5][4] - a[5][0] * a[4][0] - a[5][1] * a[4][1] - a[5][2] * a[4][2] - a[5][3] * a[4][3]) * inv[4];
+    let d = a[5][5] - a[5][0] * a[5][0] - a[5][1] * a[5][1] - a[5][2] * a[5][2] - a[5][3] * a[5][3] - a[5][4] * a[5][4];
+    if !(d > 0.0) {
+        return None;
+    }
+    a[5][5] = d.sqrt();
+    inv[5] = 1.0 / a[5][5];
     Some(inv)
 }
 
 /// x = (L Lᵀ)⁻¹ b for the factor of [`cholesky`] (`inv`: its reciprocal diagonal).
 fn solve(l: &Mat6, inv: &[f64; 6], b: &[f64; 6]) -> [f64; 6] {
-    let mut y = [0.0; 6];
-    for i in 0..6 {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i][k] * y[k];
-        }
-        y[i] = s * inv[i];
-    }
-    for i in (0..6).rev() {
-        let mut s = y[i];
-        for k in i + 1..6 {
-            s -= l[k][i] * y[k];
-        }
-        y[i] = s * inv[i];
-    }
-    y
+    // unrolled: L y = b forward, then Lᵀ x = y backward
+    let y0 = b[0] * inv[0];
+    let y1 = (b[1] - l[1][0] * y0) * inv[1];
+    let y2 = (b[2] - l[2][0] * y0 - l[2][1] * y1) * inv[2];
+    let y3 = (b[3] - l[3][0] * y0 - l[3][1] * y1 - l[3][2] * y2) * inv[3];
+    let y4 = (b[4] - l[4][0] * y0 - l[4][1] * y1 - l[4][2] * y2 - l[4][3] * y3) * inv[4];
+    let y5 = (b[5] - l[5][0] * y0 - l[5][1] * y1 - l[5][2] * y2 - l[5][3] * y3 - l[5][4] * y4) * inv[5];
+    let x5 = y5 * inv[5];
+    let x4 = (y4 - l[5][4] * x5) * inv[4];
+    let x3 = (y3 - l[4][3] * x4 - l[5][3] * x5) * inv[3];
+    let x2 = (y2 - l[3][2] * x3 - l[4][2] * x4 - l[5][2] * x5) * inv[2];
+    let x1 = (y1 - l[2][1] * x2 - l[3][1] * x3 - l[4][1] * x4 - l[5][1] * x5) * inv[1];
+    let x0 = (y0 - l[1][0] * x1 - l[2][0] * x2 - l[3][0] * x3 - l[4][0] * x4 - l[5][0] * x5) * inv[0];
+    [x0, x1, x2, x3, x4, x5]
 }
 
 /// Column k of J (6 entries, column-major storage), rows weighted by `w`.
@@ -65,15 +98,19 @@ fn column(j: &[f64], w: &[f64; 6], k: usize) -> [f64; 6] {
 /// G = J W Jᵀ (6×6; `w` the 0/1 row weights), the Gram matrix every step of one linearisation
 /// starts from.
 pub(crate) fn gram(j: &Matrix6xX<f64>, w: &[f64; 6]) -> Mat6 {
-    let js = j.as_slice();
-    let mut g: Mat6 = [[0.0; 6]; 6];
-    for k in 0..j.ncols() {
-        let c = column(js, w, k);
+    // rows padded to 8 so that the accumulation vectorises and stays in registers
+    let mut acc = [[0.0f64; 8]; 6];
+    for col in j.as_slice().chunks_exact(6) {
+        let c = [w[0] * col[0], w[1] * col[1], w[2] * col[2], w[3] * col[3], w[4] * col[4], w[5] * col[5], 0.0, 0.0];
         for r in 0..6 {
-            for s in 0..6 {
-                g[r][s] += c[r] * c[s];
+            for s in 0..8 {
+                acc[r][s] += c[r] * c[s];
             }
         }
+    }
+    let mut g: Mat6 = [[0.0; 6]; 6];
+    for r in 0..6 {
+        g[r].copy_from_slice(&acc[r][..6]);
     }
     g
 }
