@@ -259,9 +259,9 @@ class Robot(_core.Model):
         ``"position"`` for a position-only task, or six booleans [x, y, z, wx, wy, wz].
         ``nullspace_gain``: redundant arms (n > task rows), once converged, move towards ``q0``
         (or the joint centres) in the null space of J to the solution locally nearest it, the
-        task kept within tolerance (a local refinement: a reference more than about 1 rad away
-        is left alone); the fraction of the null-space step per iteration, 1 (default) full
-        steps, 0 off.
+        task kept within tolerance (a local refinement: left alone when its first null-space
+        step exceeds 0.5 rad); the fraction of the null-space step per iteration, 1 (default)
+        full steps, 0 off.
         ``q0``: (n,) or (..., n) matching the batch. Returns an :class:`IKSolution`;
         ``success`` is true only for residuals under tolerance with q inside the limits.
         """

@@ -99,7 +99,7 @@ pub struct IkOptions {
     /// (or the joint centres without one, each clamped into the limits) in the null space of J
     /// while the task holds, to the solution locally nearest it (at most 12 polish iterations;
     /// only iterates that meet the tolerances are kept, so it never costs a solution; a
-    /// reference whose first null-space step is longer than 1 rad (or m) is out of a local
+    /// reference whose first null-space step is longer than 0.5 rad (or m) is out of a local
     /// refinement's reach and left alone). The value is the fraction of the null-space step
     /// per iteration: 1 (default) the full Gauss–Newton step, values in (0, 1) shorter steps
     /// (values above 1 count as 1), 0 turns it off.

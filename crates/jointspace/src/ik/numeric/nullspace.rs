@@ -20,7 +20,7 @@ const MAX_INVALID: usize = 6;
 /// Longest first polish step (rad or m, joint space): beyond it the linearisation cannot
 /// carry the null-space motion (the task error it causes takes more iterations to remove
 /// than the polish may spend), so a reference that far is left alone.
-const LOCAL_RADIUS: f64 = 1.0;
+const LOCAL_RADIUS: f64 = 0.5;
 
 /// Step norm, relative to ‖k (q_r − q)‖, below which the polish has converged: the
 /// null-space projection of the objective's gradient is then that small.
