@@ -16,58 +16,39 @@ fn cholesky(a: &mut Mat6) -> Option<[f64; 6]> {
     // unrolled (the loops' variable bounds cost more than the arithmetic):
     // L_jj = √(A_jj − Σ_{k<j} L_jk²), L_ij = (A_ij − Σ_{k<j} L_ik L_jk) / L_jj
     let mut inv = [0.0; 6];
-    let d = a[0][0];
-    if !(d > 0.0) {
-        return None;
-    }
-    a[0][0] = d.sqrt();
+    a[0][0] = pivot(a[0][0])?;
     inv[0] = 1.0 / a[0][0];
     a[1][0] *= inv[0];
-    let d = a[1][1] - a[1][0] * a[1][0];
-    if !(d > 0.0) {
-        return None;
-    }
-    a[1][1] = d.sqrt();
+    a[1][1] = pivot(a[1][1] - a[1][0] * a[1][0])?;
     inv[1] = 1.0 / a[1][1];
     a[2][0] *= inv[0];
     a[2][1] = (a[2][1] - a[2][0] * a[1][0]) * inv[1];
-    let d = a[2][2] - a[2][0] * a[2][0] - a[2][1] * a[2][1];
-    if !(d > 0.0) {
-        return None;
-    }
-    a[2][2] = d.sqrt();
+    a[2][2] = pivot(a[2][2] - a[2][0] * a[2][0] - a[2][1] * a[2][1])?;
     inv[2] = 1.0 / a[2][2];
     a[3][0] *= inv[0];
     a[3][1] = (a[3][1] - a[3][0] * a[1][0]) * inv[1];
     a[3][2] = (a[3][2] - a[3][0] * a[2][0] - a[3][1] * a[2][1]) * inv[2];
-    let d = a[3][3] - a[3][0] * a[3][0] - a[3][1] * a[3][1] - a[3][2] * a[3][2];
-    if !(d > 0.0) {
-        return None;
-    }
-    a[3][3] = d.sqrt();
+    a[3][3] = pivot(a[3][3] - a[3][0] * a[3][0] - a[3][1] * a[3][1] - a[3][2] * a[3][2])?;
     inv[3] = 1.0 / a[3][3];
     a[4][0] *= inv[0];
     a[4][1] = (a[4][1] - a[4][0] * a[1][0]) * inv[1];
     a[4][2] = (a[4][2] - a[4][0] * a[2][0] - a[4][1] * a[2][1]) * inv[2];
     a[4][3] = (a[4][3] - a[4][0] * a[3][0] - a[4][1] * a[3][1] - a[4][2] * a[3][2]) * inv[3];
-    let d = a[4][4] - a[4][0] * a[4][0] - a[4][1] * a[4][1] - a[4][2] * a[4][2] - a[4][3] * a[4][3];
-    if !(d > 0.0) {
-        return None;
-    }
-    a[4][4] = d.sqrt();
+    a[4][4] = pivot(a[4][4] - a[4][0] * a[4][0] - a[4][1] * a[4][1] - a[4][2] * a[4][2] - a[4][3] * a[4][3])?;
     inv[4] = 1.0 / a[4][4];
     a[5][0] *= inv[0];
     a[5][1] = (a[5][1] - a[5][0] * a[1][0]) * inv[1];
     a[5][2] = (a[5][2] - a[5][0] * a[2][0] - a[5][1] * a[2][1]) * inv[2];
     a[5][3] = (a[5][3] - a[5][0] * a[3][0] - a[5][1] * a[3][1] - a[5][2] * a[3][2]) * inv[3];
     a[5][4] = (a[5][4] - a[5][0] * a[4][0] - a[5][1] * a[4][1] - a[5][2] * a[4][2] - a[5][3] * a[4][3]) * inv[4];
-    let d = a[5][5] - a[5][0] * a[5][0] - a[5][1] * a[5][1] - a[5][2] * a[5][2] - a[5][3] * a[5][3] - a[5][4] * a[5][4];
-    if !(d > 0.0) {
-        return None;
-    }
-    a[5][5] = d.sqrt();
+    a[5][5] = pivot(a[5][5] - a[5][0] * a[5][0] - a[5][1] * a[5][1] - a[5][2] * a[5][2] - a[5][3] * a[5][3] - a[5][4] * a[5][4])?;
     inv[5] = 1.0 / a[5][5];
     Some(inv)
+}
+
+/// √d for a positive pivot d (`None` for d ≤ 0 or NaN: not positive definite).
+fn pivot(d: f64) -> Option<f64> {
+    (d > 0.0).then(|| d.sqrt())
 }
 
 /// x = (L Lᵀ)⁻¹ b for the factor of [`cholesky`] (`inv`: its reciprocal diagonal).
@@ -165,8 +146,8 @@ pub(crate) fn damped_step(j: &Matrix6xX<f64>, g: &Mat6, w: &[f64; 6], m: usize, 
     } else {
         // n < m ≤ 6: the n×n normal equations, padded to 6×6 (locked joints: identity rows).
         let mut rhs = [0.0; 6];
-        for p in n..6 {
-            a[p][p] = 1.0;
+        for (p, row) in a.iter_mut().enumerate().skip(n) {
+            row[p] = 1.0;
         }
         for p in 0..n {
             if cols[p] == 0.0 {
