@@ -6,14 +6,16 @@
 //! meeting, and for axes 2, 3, 4 parallel with axes 5, 6 meeting): joint axes H and offsets P
 //! at q = 0 (from jointspace's own geometry), and the pose as (R_T R_Mᵀ, p_T). Its answers are checked with
 //! jointspace's forward kinematics; a pose counts as "all found" when a solver returns every
-//! distinct solution the other finds. Per pose: the median over repeated calls; reported: the
+//! distinct solution the other finds. "unverified" times jointspace's closed-form candidates
+//! alone (`ik::analytic::candidates`: no FK verification, limits or sorting), which is what
+//! ik-geo returns. Per pose: the median over repeated calls; reported: the
 //! median and mean over poses, in µs.
 
 use std::time::Instant;
 
 use ik_geo::nalgebra as na32;
 use ik_geo::robot::IKSolver;
-use jointspace::ik::{self, Family, Geometry, IkOptions};
+use jointspace::ik::{self, analytic, Family, Geometry, IkOptions};
 use jointspace::kinematics::forward_kinematics;
 use jointspace::model::{zoo, DhConvention, DhRow, DhTable, Model};
 use jointspace::spatial::{axis_angle::rotation_log, Pose};
@@ -111,7 +113,8 @@ fn main() {
         let mut data = Data::new(&model);
         let opts = IkOptions { tol_position: 1e-9, tol_orientation: 1e-9, ..IkOptions::default() };
         let mut rng = Rng(7);
-        let (mut ours_t, mut geo_t) = (Vec::new(), Vec::new());
+        let (mut ours_t, mut raw_t, mut geo_t) = (Vec::new(), Vec::new(), Vec::new());
+        let mut raw = analytic::Candidates::default();
         let (mut ours_all, mut geo_all, mut ours_n) = (0, 0, 0);
         let mut times = [0.0; REPEATS];
         for _ in 0..POSES {
@@ -129,6 +132,13 @@ fn main() {
                 *slot = t0.elapsed().as_secs_f64() * 1e6;
             }
             ours_t.push(median(&mut times));
+            for slot in times.iter_mut() {
+                let t0 = Instant::now();
+                analytic::candidates(&g, &family, std::hint::black_box(&target), &mut raw);
+                std::hint::black_box(&raw);
+                *slot = t0.elapsed().as_secs_f64() * 1e6;
+            }
+            raw_t.push(median(&mut times));
             for slot in times.iter_mut() {
                 let t0 = Instant::now();
                 std::hint::black_box(geo.ik(std::hint::black_box(r_geo), p_geo));
@@ -159,6 +169,7 @@ fn main() {
         let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
         let name = model.name().to_string();
         println!("{name:<9} {:<12} {:>8.2} {:>8.2} {:>9.1}% {:>8.2}", "jointspace", median(&mut ours_t.clone()), mean(&ours_t), 100.0 * ours_all as f64 / POSES as f64, ours_n as f64 / POSES as f64);
+        println!("{name:<9} {:<12} {:>8.2} {:>8.2} {:>10} {:>8}", "  unverified", median(&mut raw_t.clone()), mean(&raw_t), "", "");
         println!("{name:<9} {:<12} {:>8.2} {:>8.2} {:>9.1}% {:>8}", "ik-geo", median(&mut geo_t.clone()), mean(&geo_t), 100.0 * geo_all as f64 / POSES as f64, "");
     }
 }
