@@ -43,7 +43,14 @@ pub fn rotation_log(r: &Rotation3<f64>) -> Vector3<f64> {
     let v = vee(&(m - m.transpose())) * 0.5; // sin θ · k
     let sin = v.norm();
     let cos = ((m.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
-    let theta = sin.atan2(cos);
+    let theta = if sin < 1e-3 && cos > 0.0 {
+        // θ = asin(sin θ) by its series (the next term, 5 sin⁷θ/112, is below 1e-19 relative):
+        // no atan2 near the identity, where iterative IK spends its last steps
+        let s2 = sin * sin;
+        sin * (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0)))
+    } else {
+        sin.atan2(cos)
+    };
     if theta < 1e-6 {
         // θ/sin θ = 1 + θ²/6 + O(θ⁴)
         return v * (1.0 + theta * theta / 6.0);
