@@ -35,7 +35,7 @@ pub(crate) fn step(ctx: &mut Ctx, r: &Residual) -> Step {
                 }
                 ctx.accept();
                 ctx.lambda = (ctx.lambda * 0.1).max(LAMBDA_MIN);
-                return Step::Moved;
+                return Step::Moved(trial);
             }
         }
         ctx.lambda *= 10.0;

@@ -41,7 +41,7 @@ pub(crate) fn step(ctx: &mut Ctx, r: &Residual) -> Step {
                 return Step::Stalled;
             }
             ctx.accept();
-            return Step::Moved;
+            return Step::Moved(trial);
         }
         alpha *= 0.5;
     }

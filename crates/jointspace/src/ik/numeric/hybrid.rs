@@ -13,7 +13,7 @@ pub(crate) fn step(ctx: &mut Ctx, r: &Residual) -> Step {
         let trial = ctx.evaluate_trial();
         if trial.cost < r.cost && ctx.trial_distance() > 1e-15 {
             ctx.accept();
-            return Step::Moved;
+            return Step::Moved(trial);
         }
     }
     gradient::step(ctx, r)

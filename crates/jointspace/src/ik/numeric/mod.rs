@@ -93,8 +93,8 @@ pub(crate) struct Ctx<'a> {
 
 /// What a step did.
 pub(crate) enum Step {
-    /// Moved to a new `b.q`.
-    Moved,
+    /// Moved to a new `b.q`, whose residual it carries; the FK buffers hold `b.q`.
+    Moved(Residual),
     /// Could not make progress (step below tolerance or no descent): restart.
     Stalled,
 }
@@ -120,9 +120,10 @@ impl Ctx<'_> {
         r
     }
 
-    /// [`Ctx::linearize`] when the FK buffers already hold `b.q` (just after an accepted trial):
-    /// the Jacobian columns from the joint frames, [zₖ × (pₑ − pₖ); zₖ] or [zₖ; 0].
-    pub fn linearize_at_current_frames(&mut self) -> Residual {
+    /// [`Ctx::linearize`] when the FK buffers already hold `b.q` and `r` is its residual (just
+    /// after an accepted trial, serial chains): the Jacobian columns from the joint frames,
+    /// [zₖ × (pₑ − pₖ); zₖ] or [zₖ; 0].
+    pub fn jacobian_at_current_frames(&mut self, r: &Residual) {
         let p_e = self.data.tool_pose.translation.vector;
         for k in 0..self.model.dof() {
             let x = &self.data.joint_world[k];
@@ -134,9 +135,18 @@ impl Ctx<'_> {
             self.data.jacobian.fixed_view_mut::<3, 1>(0, k).copy_from(&v);
             self.data.jacobian.fixed_view_mut::<3, 1>(3, k).copy_from(&w);
         }
-        let r = residual(self.target, &self.data.tool_pose, &self.w);
-        self.finish_linearization(&r);
-        r
+        self.finish_linearization(r);
+    }
+
+    /// The Jacobian at `b.q` after a [`Step::Moved`] with residual `r`: from the current frames
+    /// for a serial chain, else by [`Ctx::linearize`]. Returns the residual at `b.q`.
+    pub fn relinearize(&mut self, r: Residual, serial: bool) -> Residual {
+        if serial {
+            self.jacobian_at_current_frames(&r);
+            r
+        } else {
+            self.linearize()
+        }
     }
 
     /// After a new Jacobian: its exact orientation rows and its Gram matrix J W Jᵀ.
@@ -295,13 +305,16 @@ pub(crate) fn solve(model: &Model, data: &mut Data, target: &Pose, q0: Option<&[
                 _ => dls::step(&mut ctx, &r),
             };
             match step {
-                Step::Moved if serial => r = ctx.linearize_at_current_frames(),
-                Step::Moved => r = ctx.linearize(),
+                // the Jacobian is needed only to go on (or to polish, below)
+                Step::Moved(t) if converged(&t) => r = t,
+                Step::Moved(t) => r = ctx.relinearize(t, serial),
                 Step::Stalled => break,
             }
         }
         if converged(&r) && limits::inside(model, ctx.b.q.as_mut_slice()) {
             if m < n && opts.nullspace_gain > 0.0 {
+                // the FK buffers hold q (2π shifts move no frame)
+                r = ctx.relinearize(r, serial);
                 r = nullspace::polish(&mut ctx, r, opts, serial, &mut iterations);
             }
             q_out.copy_from_slice(ctx.b.q.as_slice());

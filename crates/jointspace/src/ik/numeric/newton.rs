@@ -25,10 +25,10 @@ fn take(ctx: &mut Ctx) -> Step {
     if !ctx.b.dq.norm().is_finite() {
         return Step::Stalled;
     }
-    ctx.evaluate_trial();
+    let trial = ctx.evaluate_trial();
     if ctx.trial_distance() < 1e-15 {
         return Step::Stalled;
     }
     ctx.accept();
-    Step::Moved
+    Step::Moved(trial)
 }

@@ -53,11 +53,11 @@ pub(crate) fn polish(ctx: &mut Ctx, r: Residual, opts: &IkOptions, serial: bool,
         if iteration == 0 && step > LOCAL_RADIUS {
             break; // the nearest solution is beyond a local refinement's reach
         }
-        ctx.evaluate_trial();
+        let t = ctx.evaluate_trial();
         ctx.accept();
         *iterations += 1;
         let previous = r.cost;
-        r = if serial { ctx.linearize_at_current_frames() } else { ctx.linearize() };
+        r = ctx.relinearize(t, serial);
         if !converged(&r) {
             invalid += 1;
             // off the tolerances the iteration must contract towards the solution set; if the
