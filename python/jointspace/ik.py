@@ -117,32 +117,28 @@ class IKSolutions:
     why there are none when k = 0 (out of reach, or outside the joint limits).
     """
 
-    __slots__ = ("_rows", "_n", "_code")
+    __slots__ = ("q", "_report", "_code")
 
-    def __init__(self, rows: np.ndarray, n: int, code: int) -> None:
-        self._rows = rows
-        self._n = n
+    def __init__(self, q: np.ndarray, report: np.ndarray, code: int) -> None:
+        #: Solutions (k, n), rad or m.
+        self.q = q
+        self._report = report
         self._code = code
-
-    @property
-    def q(self) -> np.ndarray:
-        """Solutions (k, n), rad or m."""
-        return self._rows[:, : self._n]
 
     @property
     def singular(self) -> np.ndarray:
         """Per solution: on a singularity (k,)."""
-        return self._rows[:, self._n] > 0.5
+        return self._report[:, 0] > 0.5
 
     @property
     def position_error(self) -> np.ndarray:
         """Per solution: position residual (k,), m."""
-        return self._rows[:, self._n + 1]
+        return self._report[:, 1]
 
     @property
     def orientation_error(self) -> np.ndarray:
         """Per solution: orientation residual (k,), rad."""
-        return self._rows[:, self._n + 2]
+        return self._report[:, 2]
 
     @property
     def reason(self) -> str:
@@ -150,10 +146,10 @@ class IKSolutions:
         return REASONS[self._code]
 
     def __len__(self) -> int:
-        return self._rows.shape[0]
+        return self.q.shape[0]
 
     def __getitem__(self, k: int) -> np.ndarray:
-        return self._rows[k, : self._n]
+        return self.q[k]
 
     def __iter__(self):  # type: ignore[no-untyped-def]
         return iter(self.q)

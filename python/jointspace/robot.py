@@ -274,8 +274,7 @@ class Robot(_core.Model):
         :class:`IKSolutions` with ``q`` (k, n) inside the joint limits (revolute joints take
         the 2*pi shift nearest ``q0``), sorted by circular distance to ``q0`` (default zero),
         each verified by forward kinematics. Raises if the robot has no closed form."""
-        rows, code = self._ik_all(T, q0, tol, tol if tol_orientation is None else tol_orientation)
-        return IKSolutions(rows, self.n, code)
+        return IKSolutions(*self._ik_all(T, q0, tol, tol if tol_orientation is None else tol_orientation))
 
     def ik_path(
         self,

@@ -101,10 +101,10 @@ impl PyModel {
         }
     }
 
-    /// Every closed-form solution of one pose `target` (16,), nearest `q0` first:
-    /// (rows (k, n + 3) = [q, singular, position_error, orientation_error], reason code).
+    /// Every closed-form solution of one pose `target` (4, 4), nearest `q0` first:
+    /// (q (k, n), rows (k, 3) = [singular, position_error, orientation_error], reason code).
     #[pyo3(signature = (target, q0 = None, tol_position = 1e-10, tol_orientation = 1e-10))]
-    fn _ik_all<'py>(&mut self, py: Python<'py>, target: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, tol_position: f64, tol_orientation: f64) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, usize)> {
+    fn _ik_all<'py>(&mut self, py: Python<'py>, target: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, tol_position: f64, tol_orientation: f64) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>, usize)> {
         let n = self.model.dof();
         let t = f64_array(target, "T")?;
         if t.shape() != [4, 4] {
@@ -120,14 +120,13 @@ impl PyModel {
         };
         let opts = IkOptions { tol_position, tol_orientation, ..IkOptions::default() };
         let all = ik::ik_all(&self.model, &mut self.data, &pose, q0_slice, &opts).py()?;
-        let out = new_array(py, &[all.len], &[n + 3]);
-        for (k, row) in slice_mut(&out).chunks_exact_mut(n + 3).enumerate() {
-            row[..n].copy_from_slice(all.get(k));
-            row[n] = all.singular[k] as u8 as f64;
-            row[n + 1] = all.position_error[k];
-            row[n + 2] = all.orientation_error[k];
+        let q = new_array(py, &[all.len], &[n]);
+        let report = new_array(py, &[all.len], &[3]);
+        for (k, (qk, rk)) in slice_mut(&q).chunks_exact_mut(n).zip(slice_mut(&report).chunks_exact_mut(3)).enumerate() {
+            qk.copy_from_slice(all.get(k));
+            rk.copy_from_slice(&[all.singular[k] as u8 as f64, all.position_error[k], all.orientation_error[k]]);
         }
-        Ok((out, all.reason.code()))
+        Ok((q, report, all.reason.code()))
     }
 
     /// IK along a path of poses `targets` (k, 16), each solution nearest the previous:
