@@ -9,7 +9,8 @@ field is an array with the batch shape (``q``: (..., n)).
 :class:`IKSolutions` is what :meth:`~jointspace.Robot.ik_all` returns: every closed-form
 solution of one pose, nearest ``q0`` first.
 
-The fields are views into one packed array filled by the Rust core, made on access.
+``q`` is an array filled by the Rust core; the other fields are views into one report array,
+made on access.
 """
 
 from __future__ import annotations
@@ -33,20 +34,15 @@ class IKSolution:
     solution, verified by forward kinematics"``, ``"target out of reach"``, ...).
     """
 
-    __slots__ = ("_rows", "_n")
+    __slots__ = ("q", "_report")
 
-    def __init__(self, rows: np.ndarray, n: int) -> None:
-        self._rows = rows
-        self._n = n
+    def __init__(self, q: np.ndarray, report: np.ndarray) -> None:
+        #: Joint values (n,) or (..., n), rad or m (the best found when unsuccessful).
+        self.q = q
+        self._report = report
 
     def _column(self, k: int) -> np.ndarray:
-        return self._rows[..., self._n + k]
-
-    @property
-    def q(self) -> np.ndarray:
-        """Joint values (n,) or (..., n), rad or m (the best found when unsuccessful)."""
-        rows = self._rows
-        return rows[: self._n] if rows.ndim == 1 else rows[..., : self._n]
+        return self._report[..., k]
 
     @property
     def success(self) -> Union[bool, np.ndarray]:
@@ -95,12 +91,12 @@ class IKSolution:
         return float(v) if v.ndim == 0 else v
 
     def __len__(self) -> int:
-        if self._rows.ndim == 1:
+        if self.q.ndim == 1:
             raise TypeError("a single IK solution has no length")
-        return self._rows.shape[0]
+        return self.q.shape[0]
 
     def __repr__(self) -> str:
-        if self._rows.ndim == 1:
+        if self.q.ndim == 1:
             q = np.array2string(self.q, precision=6, separator=", ")
             return (
                 f"IKSolution(success={self.success}, q={q}, iterations={self.iterations}, restarts={self.restarts}, "

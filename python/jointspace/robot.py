@@ -266,8 +266,7 @@ class Robot(_core.Model):
         ``success`` is true only for residuals under tolerance with q inside the limits.
         """
         tol_o = tol if tol_orientation is None else tol_orientation
-        rows = self._ik(T, q0, method, tol, tol_o, max_iterations, max_restarts, seed, None if mask is None else mask_argument(mask), nullspace_gain)
-        return IKSolution(rows, self.n)
+        return IKSolution(*self._ik(T, q0, method, tol, tol_o, max_iterations, max_restarts, seed, None if mask is None else mask_argument(mask), nullspace_gain))
 
     def ik_all(self, T: np.ndarray, q0: Optional[Sequence[float]] = None, *, tol: float = 1e-10, tol_orientation: Optional[float] = None) -> IKSolutions:
         """Every closed-form solution for the world tool pose ``T`` (4, 4): an
@@ -296,8 +295,7 @@ class Robot(_core.Model):
         Ts = np.asarray(Ts, dtype=np.float64).reshape(-1, 16)
         q0_list = None if q0 is None else [float(v) for v in np.asarray(q0, dtype=float).ravel()]
         tol_o = tol if tol_orientation is None else tol_orientation
-        rows = self._ik_path(Ts, q0_list, method, tol, tol_o, max_iterations, max_restarts, seed, mask_argument(mask), nullspace_gain)
-        return IKSolution(rows, self.n)
+        return IKSolution(*self._ik_path(Ts, q0_list, method, tol, tol_o, max_iterations, max_restarts, seed, mask_argument(mask), nullspace_gain))
 
     def plot(self, q: Optional[Sequence[float]] = None, *, ax: Any = None, frames: bool = True, path: Optional[str] = None) -> Any:
         """Draws the arm at ``q`` (default zero) as a 3-D stick figure with link frames.

@@ -15,6 +15,9 @@ use crate::model::PyModel;
 /// Values after q in a packed result row.
 const REPORT_LEN: usize = 7;
 
+/// What a solve returns to Python: q (..., n) and the report (..., REPORT_LEN).
+type Solved<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
+
 fn write_report(r: &IkReport, out: &mut [f64]) {
     out.copy_from_slice(&[r.success as u8 as f64, r.iterations as f64, r.restarts as f64, r.position_error, r.orientation_error, r.reason.code() as f64, r.singular as u8 as f64]);
 }
@@ -26,7 +29,7 @@ fn options(method: &str, tol_position: f64, tol_orientation: f64, max_iterations
 
 /// The most common call without conversion or reshaping: one contiguous (4, 4) float64 pose
 /// and no q0 or a contiguous (n,) one. `None` for anything else.
-fn single_pose<'py>(slf: &Bound<'py, PyModel>, target: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, opts: &IkOptions) -> PyResult<Option<Bound<'py, PyArrayDyn<f64>>>> {
+fn single_pose<'py>(slf: &Bound<'py, PyModel>, target: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, opts: &IkOptions) -> PyResult<Option<Solved<'py>>> {
     let Ok(t) = target.cast::<PyArray2<f64>>() else { return Ok(None) };
     // SAFETY: the GIL is held for the whole call, so no Python code can write the arrays.
     let Ok(t) = (unsafe { t.as_slice() }) else { return Ok(None) };
@@ -43,13 +46,25 @@ fn single_pose<'py>(slf: &Bound<'py, PyModel>, target: &Bound<'py, PyAny>, q0: O
     let mut this = slf.borrow_mut();
     let PyModel { model, data } = &mut *this;
     let n = model.dof();
-    let out = new_array(slf.py(), &[], &[n + REPORT_LEN]);
-    let row = slice_mut(&out);
     let pose = read_pose(t, "T").py()?;
-    let (q, rest) = row.split_at_mut(n);
-    let report = ik::solve(model, data, &pose, q0, opts, q).py()?;
-    write_report(&report, rest);
-    Ok(Some(out))
+    let (q, report) = (new_array(slf.py(), &[], &[n]), new_array(slf.py(), &[], &[REPORT_LEN]));
+    let r = ik::solve(model, data, &pose, q0, opts, slice_mut(&q)).py()?;
+    write_report(&r, slice_mut(&report));
+    Ok(Some((q, report)))
+}
+
+/// Packed rows (..., n + REPORT_LEN) split into q (..., n) and the report (..., REPORT_LEN).
+fn split_rows<'py>(py: Python<'py>, rows: &Bound<'py, PyArrayDyn<f64>>, n: usize) -> PyResult<Solved<'py>> {
+    let shape = rows.shape();
+    let batch = &shape[..shape.len() - 1];
+    let (q, report) = (new_array(py, batch, &[n]), new_array(py, batch, &[REPORT_LEN]));
+    // SAFETY: `rows` was just made by the binding and is not shared yet.
+    let packed = unsafe { rows.as_slice()? };
+    for ((row, qk), rk) in packed.chunks_exact(n + REPORT_LEN).zip(slice_mut(&q).chunks_exact_mut(n)).zip(slice_mut(&report).chunks_exact_mut(REPORT_LEN)) {
+        qk.copy_from_slice(&row[..n]);
+        rk.copy_from_slice(&row[n..]);
+    }
+    Ok((q, report))
 }
 
 /// `T` (4, 4) or (..., 4, 4) as rows (..., 16), or a ShapeError.
@@ -70,10 +85,10 @@ fn pose_rows<'py>(target: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<
 #[pymethods]
 impl PyModel {
     /// Solves IK for `target` (4, 4) or (..., 4, 4) from `q0` (n,), (..., n) or None:
-    /// packed rows (..., n + 7). A q0 of shape (n,) starts every pose of a batch.
+    /// (q (..., n), report (..., 7)). A q0 of shape (n,) starts every pose of a batch.
     #[pyo3(signature = (target, q0, method = "auto", tol_position = 1e-10, tol_orientation = 1e-10, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 1.0))]
     #[allow(clippy::too_many_arguments)]
-    fn _ik<'py>(slf: &Bound<'py, Self>, target: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, method: &str, tol_position: f64, tol_orientation: f64, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<[bool; 6]>, nullspace_gain: f64) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn _ik<'py>(slf: &Bound<'py, Self>, target: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, method: &str, tol_position: f64, tol_orientation: f64, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<[bool; 6]>, nullspace_gain: f64) -> PyResult<Solved<'py>> {
         let n = slf.borrow().model.dof();
         let opts = options(method, tol_position, tol_orientation, max_iterations, max_restarts, seed, mask, nullspace_gain)?;
         if let Some(out) = single_pose(slf, target, q0, &opts)? {
@@ -95,10 +110,11 @@ impl PyModel {
             Ok(())
         };
         let flat = flat.as_any();
-        match &q0 {
+        let rows = match &q0 {
             Some(q0) if shared.is_none() => map_rows(slf, &[(flat, "T", 16), (q0.as_any(), "q0", n)], &[n + REPORT_LEN], run),
             _ => map_rows(slf, &[(flat, "T", 16)], &[n + REPORT_LEN], run),
-        }
+        }?;
+        split_rows(slf.py(), &rows, n)
     }
 
     /// Every closed-form solution of one pose `target` (4, 4), nearest `q0` first:
@@ -130,10 +146,10 @@ impl PyModel {
     }
 
     /// IK along a path of poses `targets` (k, 16), each solution nearest the previous:
-    /// packed rows (k, n + 7).
+    /// (q (k, n), report (k, 7)).
     #[pyo3(signature = (targets, q0 = None, method = "auto", tol_position = 1e-10, tol_orientation = 1e-10, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 1.0))]
     #[allow(clippy::too_many_arguments)]
-    fn _ik_path<'py>(&mut self, py: Python<'py>, targets: &Bound<'py, PyAny>, q0: Option<Vec<f64>>, method: &str, tol_position: f64, tol_orientation: f64, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<[bool; 6]>, nullspace_gain: f64) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn _ik_path<'py>(&mut self, py: Python<'py>, targets: &Bound<'py, PyAny>, q0: Option<Vec<f64>>, method: &str, tol_position: f64, tol_orientation: f64, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<[bool; 6]>, nullspace_gain: f64) -> PyResult<Solved<'py>> {
         let n = self.model.dof();
         let opts = options(method, tol_position, tol_orientation, max_iterations, max_restarts, seed, mask, nullspace_gain)?;
         let t = f64_array(targets, "targets")?;
@@ -148,12 +164,12 @@ impl PyModel {
         let model = std::sync::Arc::clone(&self.model);
         let data = &mut self.data;
         let reports = py.detach(|| ik::ik_path(&model, data, &poses, q0.as_deref(), &opts, &mut q)).py()?;
-        let out = new_array(py, &[k], &[n + REPORT_LEN]);
-        for ((row, qk), r) in slice_mut(&out).chunks_exact_mut(n + REPORT_LEN).zip(q.chunks_exact(n)).zip(&reports) {
-            row[..n].copy_from_slice(qk);
-            write_report(r, &mut row[n..]);
+        let (q_out, report) = (new_array(py, &[k], &[n]), new_array(py, &[k], &[REPORT_LEN]));
+        slice_mut(&q_out).copy_from_slice(&q);
+        for (row, r) in slice_mut(&report).chunks_exact_mut(REPORT_LEN).zip(&reports) {
+            write_report(r, row);
         }
-        Ok(out)
+        Ok((q_out, report))
     }
 
     /// The closed-form family ("planar-2r", "planar-3r", "spherical-wrist", "three-parallel")
