@@ -122,6 +122,10 @@ def test_bad_input_raises_value_errors():
         puma.ik(bad)
     with pytest.raises(ValueError):
         puma.ik(np.eye(4), mask=[True] * 5)
+    with pytest.raises(js.exceptions.ShapeError, match="Ts has shape"):
+        puma.ik_path(np.zeros((2, 16)))
+    with pytest.raises(js.exceptions.ShapeError, match="one pose"):
+        puma.ik_all(np.stack([np.eye(4)] * 2))
 
 
 def test_rtb_analytic_puma_agrees_where_it_respects_limits():

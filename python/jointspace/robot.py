@@ -292,7 +292,6 @@ class Robot(_core.Model):
         """IK along a path of poses ``Ts`` (k, 4, 4): each solution nearest the previous one
         (the first nearest ``q0``), so a continuous branch is followed without joint flips.
         Returns a batched :class:`IKSolution` (``q``: (k, n))."""
-        Ts = np.asarray(Ts, dtype=np.float64).reshape(-1, 16)
         q0_list = None if q0 is None else [float(v) for v in np.asarray(q0, dtype=float).ravel()]
         tol_o = tol if tol_orientation is None else tol_orientation
         return IKSolution(*self._ik_path(Ts, q0_list, method, tol, tol_o, max_iterations, max_restarts, seed, mask_argument(mask), nullspace_gain))

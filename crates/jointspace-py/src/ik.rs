@@ -67,15 +67,19 @@ fn split_rows<'py>(py: Python<'py>, rows: &Bound<'py, PyArrayDyn<f64>>, n: usize
     Ok((q, report))
 }
 
-/// `T` (4, 4) or (..., 4, 4) as rows (..., 16), or a ShapeError.
-fn pose_rows<'py>(target: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let t = f64_array(target, "T")?;
+/// A ShapeError saying that `name` has `shape` where `expected` was wanted.
+fn shape_error(name: &str, shape: &[usize], expected: &str) -> PyErr {
+    let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
+    exception("ShapeError", format!("{name} has shape ({}), expected {expected}", dims.join(", ")))
+}
+
+/// Poses `name` of shape (4, 4) or (..., 4, 4) as rows (..., 16), or a ShapeError.
+fn pose_rows<'py>(poses: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let t = f64_array(poses, name)?;
     let shape = t.shape();
     let rank = shape.len();
     if rank < 2 || shape[rank - 2..] != [4, 4] {
-        let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
-        let message = format!("T has shape ({}), expected (4, 4) or (..., 4, 4)", dims.join(", "));
-        return Err(exception("ShapeError", message));
+        return Err(shape_error(name, shape, "(4, 4) or (..., 4, 4)"));
     }
     let mut dims = shape[..rank - 2].to_vec();
     dims.push(16);
@@ -94,7 +98,7 @@ impl PyModel {
         if let Some(out) = single_pose(slf, target, q0, &opts)? {
             return Ok(out);
         }
-        let flat = pose_rows(target)?;
+        let flat = pose_rows(target, "T")?;
         let q0 = q0.map(|q| f64_array(q, "q0")).transpose()?;
         // a single q0 (n,) for a batch of poses: every row starts there
         let shared_q0 = match &q0 {
@@ -124,8 +128,7 @@ impl PyModel {
         let n = self.model.dof();
         let t = f64_array(target, "T")?;
         if t.shape() != [4, 4] {
-            let dims: Vec<String> = t.shape().iter().map(usize::to_string).collect();
-            return Err(exception("ShapeError", format!("T has shape ({}), expected (4, 4): ik_all solves one pose", dims.join(", "))));
+            return Err(shape_error("T", t.shape(), "(4, 4): ik_all solves one pose"));
         }
         let q0 = q0.map(|q| f64_array(q, "q0")).transpose()?;
         // SAFETY: the GIL is held for the whole call, so no Python code can write the arrays.
@@ -145,20 +148,17 @@ impl PyModel {
         Ok((q, report, all.reason.code()))
     }
 
-    /// IK along a path of poses `targets` (k, 16), each solution nearest the previous:
+    /// IK along a path of poses `targets` (k, 4, 4) (any (..., 4, 4), in row-major order), each
+    /// solution nearest the previous:
     /// (q (k, n), report (k, 7)).
     #[pyo3(signature = (targets, q0 = None, method = "auto", tol_position = 1e-10, tol_orientation = 1e-10, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 1.0))]
     #[allow(clippy::too_many_arguments)]
     fn _ik_path<'py>(&mut self, py: Python<'py>, targets: &Bound<'py, PyAny>, q0: Option<Vec<f64>>, method: &str, tol_position: f64, tol_orientation: f64, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<[bool; 6]>, nullspace_gain: f64) -> PyResult<Solved<'py>> {
         let n = self.model.dof();
         let opts = options(method, tol_position, tol_orientation, max_iterations, max_restarts, seed, mask, nullspace_gain)?;
-        let t = f64_array(targets, "targets")?;
-        let t = t.readonly();
-        let flat = t.as_slice()?;
-        if flat.len() % 16 != 0 {
-            return Err(crate::convert::to_py_err(jointspace::Error::invalid_argument("targets", "expected shape (k, 4, 4)")));
-        }
-        let poses: Vec<Pose> = flat.chunks_exact(16).map(|m| read_pose(m, "targets")).collect::<Result<_, _>>().py()?;
+        let rows = pose_rows(targets, "Ts")?;
+        let rows = rows.readonly();
+        let poses: Vec<Pose> = rows.as_slice()?.chunks_exact(16).map(|m| read_pose(m, "Ts")).collect::<Result<_, _>>().py()?;
         let k = poses.len();
         let mut q = vec![0.0; k * n];
         let model = std::sync::Arc::clone(&self.model);
