@@ -6,7 +6,7 @@ use super::numeric::residual;
 use super::{AnalyticSolutions, IkOptions, Reason};
 use crate::data::Data;
 use crate::kinematics::forward::forward_kinematics_from_sin_cos;
-use crate::model::{JointKind, Model};
+use crate::model::{Joint, JointKind, Model};
 use crate::spatial::Pose;
 
 /// Circular distance between joint vectors: revolute differences wrapped to [−π, π],
@@ -22,11 +22,7 @@ pub fn circular_distance(model: &Model, a: &[f64], b: &[f64]) -> f64 {
         .joints()
         .iter()
         .zip(a.iter().zip(b))
-        .map(|(j, (x, y))| {
-            let d = x - y;
-            let d = if j.kind == JointKind::Revolute { super::analytic::wrap(d) } else { d };
-            d * d
-        })
+        .map(|(j, (x, y))| joint_difference(j, *x, *y).powi(2))
         .sum::<f64>()
         .sqrt()
 }
@@ -86,11 +82,12 @@ pub fn fit_into_limits(model: &Model, q: &mut [f64], reference: &[f64]) -> bool 
 /// Whether two joint vectors are the same configuration: every joint within 1e-9 (revolute
 /// joints on the circle); stops at the first joint that differs.
 fn same_solution(model: &Model, a: &[f64], b: &[f64]) -> bool {
-    model.joints().iter().zip(a.iter().zip(b)).all(|(j, (x, y))| {
-        let d = x - y;
-        let d = if j.kind == JointKind::Revolute { super::analytic::wrap(d) } else { d };
-        d.abs() < 1e-9
-    })
+    model.joints().iter().zip(a.iter().zip(b)).all(|(j, (x, y))| joint_difference(j, *x, *y).abs() < 1e-9)
+}
+
+/// x − y for one joint: wrapped to [−π, π] for a revolute joint, plain for a prismatic one.
+fn joint_difference(joint: &Joint, x: f64, y: f64) -> f64 {
+    if joint.kind == JointKind::Revolute { super::analytic::wrap(x - y) } else { x - y }
 }
 
 /// Verifies each candidate by FK (within the options' tolerances, rows in `mask`), fits it
