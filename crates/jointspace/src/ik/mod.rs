@@ -294,7 +294,7 @@ fn analytic_all(model: &Model, data: &mut Data, target: &Pose, q0: Option<&[f64]
     let mut cands = data.ik.candidates;
     analytic::candidates(&g, &fam, target, &mut cands);
     let mask = if fam == Family::Planar2R { [true, true, true, false, false, false] } else { [true; 6] };
-    Ok(select::verify_and_sort(model, data, target, q0, opts, &cands, &mask))
+    Ok(select::verify_and_sort(model, target, q0, opts, &cands, &mask))
 }
 
 /// One solution for the world pose `target`, written into `q_out` (length n).

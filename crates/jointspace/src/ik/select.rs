@@ -4,8 +4,7 @@
 use super::analytic::{Candidates, MAX_JOINTS};
 use super::numeric::residual;
 use super::{AnalyticSolutions, IkOptions, Reason};
-use crate::data::Data;
-use crate::kinematics::forward::forward_kinematics_from_sin_cos;
+use crate::kinematics::forward::serial_tool_pose;
 use crate::model::{Joint, JointKind, Model};
 use crate::spatial::Pose;
 
@@ -92,7 +91,7 @@ fn joint_difference(joint: &Joint, x: f64, y: f64) -> f64 {
 
 /// Verifies each candidate by FK (within the options' tolerances, rows in `mask`), fits it
 /// into the limits nearest `q0` (zero if `None`), drops duplicates, sorts by distance.
-pub(crate) fn verify_and_sort(model: &Model, data: &mut Data, target: &Pose, q0: Option<&[f64]>, opts: &IkOptions, cands: &Candidates, mask: &[bool; 6]) -> AnalyticSolutions {
+pub(crate) fn verify_and_sort(model: &Model, target: &Pose, q0: Option<&[f64]>, opts: &IkOptions, cands: &Candidates, mask: &[bool; 6]) -> AnalyticSolutions {
     let n = model.dof();
     let mut reference = [0.0; MAX_JOINTS];
     if let Some(q0) = q0 {
@@ -104,17 +103,15 @@ pub(crate) fn verify_and_sort(model: &Model, data: &mut Data, target: &Pose, q0:
     }
     let mut out = AnalyticSolutions { n, len: 0, q: [[0.0; MAX_JOINTS]; 8], singular: [false; 8], position_error: [0.0; 8], orientation_error: [0.0; 8], reason: Reason::Unreachable };
     let mut distance = [0.0; 8];
+    let mut world = [Pose::identity(); MAX_JOINTS];
     let mut verified = 0;
     for k in 0..cands.len {
         let mut q = cands.q[k];
         // Candidates come in branches sharing their first joints: the frames of the joints
         // before the first one that differs from the previous candidate are still valid.
         let first = if k == 0 { 0 } else { (0..n).find(|&i| cands.q[k][i] != cands.q[k - 1][i]).unwrap_or(n) };
-        for (sc, z) in data.sin_cos.iter_mut().zip(&cands.turns[k][..n]).skip(first) {
-            *sc = (z.sin_angle(), z.cos_angle());
-        }
-        forward_kinematics_from_sin_cos(model, data, &q[..n], first);
-        let r = residual(target, &data.tool_pose, &w);
+        let tool = serial_tool_pose(model, &mut world, &cands.turns[k], &q, first);
+        let r = residual(target, &tool, &w);
         if !(r.position <= opts.tol_position && r.orientation <= opts.tol_orientation) {
             continue;
         }

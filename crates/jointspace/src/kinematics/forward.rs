@@ -1,6 +1,6 @@
 //! Forward kinematics: ⁰Tₙ = ⁰T₁ ¹T₂ ⋯ ⁿ⁻¹Tₙ (Craig eq. 3.64).
 
-use nalgebra::{Rotation3, Translation3};
+use nalgebra::{Rotation3, Translation3, UnitComplex};
 
 use crate::data::Data;
 use crate::error::Result;
@@ -86,15 +86,7 @@ pub(crate) fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[
             *sc = qi.sin_cos();
         }
     }
-    forward_kinematics_from_sin_cos(model, data, q, 0);
-}
-
-/// [`forward_kinematics_unchecked`] for joints `first..n`, with (sin qᵢ, cos qᵢ) of their
-/// revolute joints already in `data.sin_cos` (the closed-form IK has them without calling sin
-/// or cos); `q` supplies the prismatic values. The frames of joints `0..first` must already be
-/// those of `q` (parents precede children, so they are all a later joint needs).
-pub(crate) fn forward_kinematics_from_sin_cos(model: &Model, data: &mut Data, q: &[f64], first: usize) {
-    for (i, joint) in model.joints.iter().enumerate().skip(first) {
+    for (i, joint) in model.joints.iter().enumerate() {
         // ᵖXᵢ = placementᵢ · motionᵢ(qᵢ)
         let local = match joint.kind {
             JointKind::Revolute => placed_rotation(&joint.placement, data.sin_cos[i]),
@@ -109,6 +101,25 @@ pub(crate) fn forward_kinematics_from_sin_cos(model: &Model, data: &mut Data, q:
         data.joint_world[i] = compose(parent, &local);
     }
     data.tool_pose = compose(&data.joint_world[model.tip], &model.tip_from_joint);
+}
+
+/// The tool pose of a serial chain (joint i's parent is joint i − 1, the tip the last joint)
+/// with revolute joint i turned by `turns[i]` (cos qᵢ + i sin qᵢ) and prismatic joint i moved
+/// by `q[i]` (m). The world joint frames `world[first..n]` are recomputed; those before
+/// `first` must already be of the same joint values. Writes no [`Data`]: the closed-form IK
+/// verifies its candidates with it, recomputing only the joints after a shared prefix.
+pub(crate) fn serial_tool_pose(model: &Model, world: &mut [Pose], turns: &[UnitComplex<f64>], q: &[f64], first: usize) -> Pose {
+    let n = model.joints.len();
+    let (world, turns, q) = (&mut world[..n], &turns[..n], &q[..n]);
+    for i in first..n {
+        let joint = &model.joints[i];
+        let local = match joint.kind {
+            JointKind::Revolute => placed_rotation(&joint.placement, (turns[i].im, turns[i].re)),
+            JointKind::Prismatic => placed_translation(&joint.placement, q[i]),
+        };
+        world[i] = if i == 0 { compose(&model.base, &local) } else { compose(&world[i - 1], &local) };
+    }
+    compose(&world[n - 1], &model.tip_from_joint)
 }
 
 /// Every frame at `q`: what [`forward_kinematics`] writes, plus the world pose of each link
