@@ -96,7 +96,7 @@ def test_nullspace_polish_returns_the_solution_nearest_q0():
         T = arm.fk(q_star)
         q0 = np.clip(q_star + rng.normal(0.0, 0.1, 7), lo, hi)
         plain = arm.ik(T, q0, nullspace_gain=0.0)
-        polished = arm.ik(T, q0)  # the default resolves the redundancy
+        polished = arm.ik(T, q0, nullspace_gain=1.0)
         assert plain.success and polished.success
         F = theirs.fkine(polished.q).A
         assert np.linalg.norm(F[:3, 3] - T[:3, 3]) < 1e-9
@@ -115,10 +115,10 @@ def test_nullspace_polish_without_q0_moves_towards_the_joint_centres():
     rng = np.random.default_rng(8)
     q_star = np.clip(centres + rng.normal(0.0, 0.1, 7), arm.qlim[:, 0], arm.qlim[:, 1])
     T = arm.fk(q_star)
-    sol = arm.ik(T, centres)  # from the centres: plain LM lands near, the polish finishes
+    sol = arm.ik(T, centres, nullspace_gain=1.0)  # from the centres: plain LM lands near, the polish finishes
     assert sol.success and null_space_residual(theirs, sol.q, centres) < 1e-4
     # no q0: the start is zero, but the polish heads for the centres, not for zero
-    free, plain = arm.ik(T), arm.ik(T, nullspace_gain=0.0)
+    free, plain = arm.ik(T, nullspace_gain=1.0), arm.ik(T)
     assert free.success and plain.success
     assert np.linalg.norm(free.q - centres) <= np.linalg.norm(plain.q - centres) + 1e-12
 

@@ -90,7 +90,7 @@ fn pose_rows<'py>(poses: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, 
 impl PyModel {
     /// Solves IK for `target` (4, 4) or (..., 4, 4) from `q0` (n,), (..., n) or None:
     /// (q (..., n), report (..., 7)). A q0 of shape (n,) starts every pose of a batch.
-    #[pyo3(signature = (target, q0, method = "auto", tol_position = 1e-10, tol_orientation = 1e-10, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 1.0))]
+    #[pyo3(signature = (target, q0, method = "auto", tol_position = 1e-10, tol_orientation = 1e-10, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 0.0))]
     #[allow(clippy::too_many_arguments)]
     fn _ik<'py>(slf: &Bound<'py, Self>, target: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, method: &str, tol_position: f64, tol_orientation: f64, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<[bool; 6]>, nullspace_gain: f64) -> PyResult<Solved<'py>> {
         let n = slf.borrow().model.dof();
@@ -151,7 +151,7 @@ impl PyModel {
     /// IK along a path of poses `targets` (k, 4, 4) (any (..., 4, 4), in row-major order), each
     /// solution nearest the previous:
     /// (q (k, n), report (k, 7)).
-    #[pyo3(signature = (targets, q0 = None, method = "auto", tol_position = 1e-10, tol_orientation = 1e-10, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 1.0))]
+    #[pyo3(signature = (targets, q0 = None, method = "auto", tol_position = 1e-10, tol_orientation = 1e-10, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 0.0))]
     #[allow(clippy::too_many_arguments)]
     fn _ik_path<'py>(&mut self, py: Python<'py>, targets: &Bound<'py, PyAny>, q0: Option<Vec<f64>>, method: &str, tol_position: f64, tol_orientation: f64, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<[bool; 6]>, nullspace_gain: f64) -> PyResult<Solved<'py>> {
         let n = self.model.dof();

@@ -101,14 +101,16 @@ pub struct IkOptions {
     /// only iterates that meet the tolerances are kept, so it never costs a solution; a
     /// reference whose first null-space step is longer than 0.5 rad (or m) is out of a local
     /// refinement's reach and left alone). The value is the fraction of the null-space step
-    /// per iteration: 1 (default) the full Gauss–Newton step, values in (0, 1) shorter steps
-    /// (values above 1 count as 1), 0 turns it off.
+    /// per iteration: 1 the full Gauss–Newton step, values in (0, 1) shorter steps (values
+    /// above 1 count as 1), 0 (default) off. Off, LM's minimum-norm steps from `q0` already
+    /// land near it: on the Panda and the iiwa the polish shortens ‖q − q0‖ by 0.2–0.5 % and
+    /// costs 15–20 % of the solve time.
     pub nullspace_gain: f64,
 }
 
 impl Default for IkOptions {
     fn default() -> Self {
-        IkOptions { method: IkMethod::Auto, tol_position: 1e-10, tol_orientation: 1e-10, max_iterations: None, max_restarts: 100, seed: 0, mask: [true; 6], nullspace_gain: 1.0 }
+        IkOptions { method: IkMethod::Auto, tol_position: 1e-10, tol_orientation: 1e-10, max_iterations: None, max_restarts: 100, seed: 0, mask: [true; 6], nullspace_gain: 0.0 }
     }
 }
 
