@@ -16,7 +16,6 @@ from typing import Any, Mapping, Optional, Sequence
 import numpy as np
 
 from . import _core
-from .ik import IKSolution, IKSolutions, mask_argument
 
 __all__ = ["Robot", "Dexterity", "DhTableResult"]
 
@@ -219,7 +218,8 @@ class Robot(_core.Model):
         q = np.random.default_rng(seed).uniform(lo, hi, size=(samples, self.n))
         return self.fk(q)[:, :3, 3]
 
-    # ----- inverse kinematics (implementation: jointspace.ik and the Rust core) -----
+    # ----- inverse kinematics: ik, ik_all and ik_path are the core's (one call each, see
+    # jointspace.ik for the result records) -----
 
     @property
     def ik_family(self) -> Optional[str]:
@@ -232,70 +232,6 @@ class Robot(_core.Model):
     def ik_family_reason(self) -> Optional[str]:
         """Why the robot has no closed-form IK (None when it has one)."""
         return self._ik_family()[1]
-
-    def ik(
-        self,
-        T: np.ndarray,
-        q0: Optional[Sequence[float]] = None,
-        *,
-        method: str = "auto",
-        tol: float = 1e-10,
-        tol_orientation: Optional[float] = None,
-        max_iterations: Optional[int] = None,
-        max_restarts: int = 100,
-        seed: int = 0,
-        mask: Any = None,
-        nullspace_gain: float = 0.0,
-    ) -> IKSolution:
-        """Inverse kinematics for the world tool pose ``T`` (4, 4), or a batch (..., 4, 4)
-        solved in parallel in Rust.
-
-        ``method``: ``"auto"`` (the closed form when the robot has one, else ``"dls"``),
-        ``"analytic"``, ``"newton"`` (J^-1 / J^+), ``"gradient"`` (J^T with a line search),
-        ``"dls"`` (Levenberg-Marquardt, alias ``"lm"``) or ``"hybrid"``. The closed form returns
-        the solution nearest ``q0``; numeric methods start at ``q0`` (default zero) and restart
-        from random joint vectors inside the limits (``seed`` makes them reproducible).
-        ``tol``: position tolerance (m); ``tol_orientation`` (rad, default ``tol``). ``mask``:
-        ``"position"`` for a position-only task, or six booleans [x, y, z, wx, wy, wz].
-        ``nullspace_gain``: redundant arms (n > task rows), once converged, move towards ``q0``
-        (or the joint centres) in the null space of J to the solution locally nearest it, the
-        task kept within tolerance (a local refinement: left alone when its first null-space
-        step exceeds 0.5 rad); the fraction of the null-space step per iteration, 1 full steps,
-        0 (default) off: LM's minimum-norm steps from ``q0`` already land near it, and the
-        polish costs 15-20 % more time for a 0.2-0.5 % shorter ``|q - q0|`` on 7-DoF arms.
-        ``q0``: (n,) or (..., n) matching the batch. Returns an :class:`IKSolution`;
-        ``success`` is true only for residuals under tolerance with q inside the limits.
-        """
-        tol_o = tol if tol_orientation is None else tol_orientation
-        return IKSolution(*self._ik(T, q0, method, tol, tol_o, max_iterations, max_restarts, seed, None if mask is None else mask_argument(mask), nullspace_gain))
-
-    def ik_all(self, T: np.ndarray, q0: Optional[Sequence[float]] = None, *, tol: float = 1e-10, tol_orientation: Optional[float] = None) -> IKSolutions:
-        """Every closed-form solution for the world tool pose ``T`` (4, 4): an
-        :class:`IKSolutions` with ``q`` (k, n) inside the joint limits (revolute joints take
-        the 2*pi shift nearest ``q0``), sorted by circular distance to ``q0`` (default zero),
-        each verified by forward kinematics. Raises if the robot has no closed form."""
-        return IKSolutions(*self._ik_all(T, q0, tol, tol if tol_orientation is None else tol_orientation))
-
-    def ik_path(
-        self,
-        Ts: np.ndarray,
-        q0: Optional[Sequence[float]] = None,
-        *,
-        method: str = "auto",
-        tol: float = 1e-10,
-        tol_orientation: Optional[float] = None,
-        max_iterations: Optional[int] = None,
-        max_restarts: int = 100,
-        seed: int = 0,
-        mask: Any = None,
-        nullspace_gain: float = 0.0,
-    ) -> IKSolution:
-        """IK along a path of poses ``Ts`` (k, 4, 4): each solution nearest the previous one
-        (the first nearest ``q0``), so a continuous branch is followed without joint flips.
-        Returns a batched :class:`IKSolution` (``q``: (k, n))."""
-        q0_list = None if q0 is None else [float(v) for v in np.asarray(q0, dtype=float).ravel()]
-        tol_o = tol if tol_orientation is None else tol_orientation
-        return IKSolution(*self._ik_path(Ts, q0_list, method, tol, tol_o, max_iterations, max_restarts, seed, mask_argument(mask), nullspace_gain))
 
     def plot(self, q: Optional[Sequence[float]] = None, *, ax: Any = None, frames: bool = True, path: Optional[str] = None) -> Any:
         """Draws the arm at ``q`` (default zero) as a 3-D stick figure with link frames.

@@ -1,19 +1,18 @@
-//! Inverse kinematics for Python: one pose or a batch `(..., 4, 4)`, every closed-form
-//! solution, and paths. Results come back packed in one float array per call (rows
-//! `[q (n), success, iterations, restarts, position_error, orientation_error, reason, singular]`),
-//! which `jointspace.robot` unpacks into `IKSolution` records.
+//! Inverse kinematics for Python: `Model.ik` (one pose or a batch `(..., 4, 4)`), `ik_all`
+//! (every closed-form solution) and `ik_path`, returning the records of [`crate::ik_result`]:
+//! q (..., n) and a report (..., 7) = [success, iterations, restarts, position_error,
+//! orientation_error, reason, singular].
 
-use jointspace::ik::{self, IkMethod, IkOptions, IkReport, Reason};
+use jointspace::ik::{self, IkMethod, IkOptions, IkReport};
 use jointspace::spatial::Pose;
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::batched::map_rows;
 use crate::convert::{exception, f64_array, new_array, read_pose, slice_mut, IntoPy};
+use crate::ik_result::{PyIkSolution, PyIkSolutions, REPORT_LEN};
 use crate::model::PyModel;
 
-/// Values after q in a packed result row.
-const REPORT_LEN: usize = 7;
 
 /// What a solve returns to Python: q (..., n) and the report (..., REPORT_LEN).
 type Solved<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
@@ -23,8 +22,8 @@ fn write_report(r: &IkReport, out: &mut [f64]) {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn options(method: &str, tol_position: f64, tol_orientation: f64, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<[bool; 6]>, nullspace_gain: f64) -> PyResult<IkOptions> {
-    Ok(IkOptions { method: IkMethod::parse(method).py()?, tol_position, tol_orientation, max_iterations, max_restarts, seed, mask: mask.unwrap_or([true; 6]), nullspace_gain })
+fn options(method: &str, tol_position: f64, tol_orientation: f64, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: [bool; 6], nullspace_gain: f64) -> PyResult<IkOptions> {
+    Ok(IkOptions { method: IkMethod::parse(method).py()?, tol_position, tol_orientation, max_iterations, max_restarts, seed, mask, nullspace_gain })
 }
 
 /// The most common call without conversion or reshaping: one contiguous (4, 4) float64 pose
@@ -86,47 +85,92 @@ fn pose_rows<'py>(poses: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, 
     t.reshape(dims)
 }
 
+/// Solves `target` (4, 4) or (..., 4, 4) from `q0` (n,), (..., n) or None: q (..., n) and the
+/// report (..., REPORT_LEN). A q0 of shape (n,) starts every pose of a batch; a batch runs in
+/// parallel without the GIL.
+fn solve<'py>(slf: &Bound<'py, PyModel>, target: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, opts: &IkOptions) -> PyResult<Solved<'py>> {
+    if let Some(out) = single_pose(slf, target, q0, opts)? {
+        return Ok(out);
+    }
+    let n = slf.borrow().model.dof();
+    let flat = pose_rows(target, "T")?;
+    let q0 = q0.map(|q| f64_array(q, "q0")).transpose()?;
+    // a single q0 (n,) for a batch of poses: every row starts there
+    let shared_q0 = match &q0 {
+        Some(q) if q.ndim() == 1 && flat.ndim() > 1 => Some(q.readonly()),
+        _ => None,
+    };
+    let shared = shared_q0.as_ref().map(|q| q.as_slice()).transpose()?;
+    let run = |m: &jointspace::Model, d: &mut jointspace::Data, x: &[&[f64]], out: &mut [f64]| {
+        let pose = read_pose(x[0], "T")?;
+        let (q, rest) = out.split_at_mut(n);
+        let report = ik::solve(m, d, &pose, shared.or(x.get(1).copied()), opts, q)?;
+        write_report(&report, rest);
+        Ok(())
+    };
+    let flat = flat.as_any();
+    let rows = match &q0 {
+        Some(q0) if shared.is_none() => map_rows(slf, &[(flat, "T", 16), (q0.as_any(), "q0", n)], &[n + REPORT_LEN], run),
+        _ => map_rows(slf, &[(flat, "T", 16)], &[n + REPORT_LEN], run),
+    }?;
+    split_rows(slf.py(), &rows, n)
+}
+
+/// The task rows of `mask`: None or "pose" (all six), "position", "orientation", or six
+/// booleans [x, y, z, wx, wy, wz].
+fn mask_rows(mask: Option<&Bound<'_, PyAny>>) -> PyResult<[bool; 6]> {
+    let Some(mask) = mask else { return Ok([true; 6]) };
+    if let Ok(name) = mask.extract::<String>() {
+        return match name.as_str() {
+            "pose" => Ok([true; 6]),
+            "position" => Ok([true, true, true, false, false, false]),
+            "orientation" => Ok([false, false, false, true, true, true]),
+            _ => Err(exception("UnknownNameError", format!("unknown mask '{name}'; known: pose, position, orientation, or six booleans"))),
+        };
+    }
+    let rows: Vec<bool> = mask.try_iter()?.map(|v| v.and_then(|v| v.is_truthy())).collect::<PyResult<_>>()?;
+    rows.try_into().map_err(|rows: Vec<bool>| exception("ShapeError", format!("mask has {} entries, expected 6 ([x, y, z, wx, wy, wz])", rows.len())))
+}
+
 #[pymethods]
 impl PyModel {
-    /// Solves IK for `target` (4, 4) or (..., 4, 4) from `q0` (n,), (..., n) or None:
-    /// (q (..., n), report (..., 7)). A q0 of shape (n,) starts every pose of a batch.
-    #[pyo3(signature = (target, q0, method = "auto", tol_position = 1e-10, tol_orientation = 1e-10, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 0.0))]
-    #[allow(clippy::too_many_arguments)]
-    fn _ik<'py>(slf: &Bound<'py, Self>, target: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, method: &str, tol_position: f64, tol_orientation: f64, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<[bool; 6]>, nullspace_gain: f64) -> PyResult<Solved<'py>> {
-        let n = slf.borrow().model.dof();
-        let opts = options(method, tol_position, tol_orientation, max_iterations, max_restarts, seed, mask, nullspace_gain)?;
-        if let Some(out) = single_pose(slf, target, q0, &opts)? {
-            return Ok(out);
-        }
-        let flat = pose_rows(target, "T")?;
-        let q0 = q0.map(|q| f64_array(q, "q0")).transpose()?;
-        // a single q0 (n,) for a batch of poses: every row starts there
-        let shared_q0 = match &q0 {
-            Some(q) if q.ndim() == 1 && flat.ndim() > 1 => Some(q.readonly()),
-            _ => None,
-        };
-        let shared = shared_q0.as_ref().map(|q| q.as_slice()).transpose()?;
-        let run = |m: &jointspace::Model, d: &mut jointspace::Data, x: &[&[f64]], out: &mut [f64]| {
-            let pose = read_pose(x[0], "T")?;
-            let (q, rest) = out.split_at_mut(n);
-            let report = ik::solve(m, d, &pose, shared.or(x.get(1).copied()), &opts, q)?;
-            write_report(&report, rest);
-            Ok(())
-        };
-        let flat = flat.as_any();
-        let rows = match &q0 {
-            Some(q0) if shared.is_none() => map_rows(slf, &[(flat, "T", 16), (q0.as_any(), "q0", n)], &[n + REPORT_LEN], run),
-            _ => map_rows(slf, &[(flat, "T", 16)], &[n + REPORT_LEN], run),
-        }?;
-        split_rows(slf.py(), &rows, n)
+    /// Inverse kinematics for the world tool pose `T` (4, 4), or a batch (..., 4, 4) solved in
+    /// parallel in Rust with the GIL released.
+    ///
+    /// `method`: "auto" (the closed form when the robot has one, else "dls"), "analytic",
+    /// "newton" (J^-1 / J^+), "gradient" (J^T with a line search), "dls" (Levenberg-Marquardt,
+    /// alias "lm") or "hybrid". The closed form returns the solution nearest `q0`; numeric
+    /// methods start at `q0` (default zero) and restart from random joint vectors inside the
+    /// limits (`seed` makes them reproducible). `tol`: position tolerance (m);
+    /// `tol_orientation` (rad, default `tol`). `mask`: "position" for a position-only task,
+    /// "orientation", or six booleans [x, y, z, wx, wy, wz]. `nullspace_gain`: for redundant
+    /// arms (n > task rows), once converged, move towards `q0` (or the joint centres) in the
+    /// null space of J to the solution locally nearest it, the task kept within tolerance (a
+    /// local refinement: left alone when its first null-space step exceeds 0.5 rad); the
+    /// fraction of the null-space step per iteration, 1 full steps, 0 (default) off: LM's
+    /// minimum-norm steps from `q0` already land near it, and the polish costs 15-20 % more
+    /// time for a 0.2-0.5 % shorter |q - q0| on 7-DoF arms.
+    /// `q0`: (n,) or (..., n) matching the batch; a (n,) q0 starts every pose of a batch.
+    /// Returns an IKSolution; `success` is true only for residuals under tolerance with q
+    /// inside the limits.
+    #[pyo3(signature = (T, q0 = None, *, method = "auto", tol = 1e-10, tol_orientation = None, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 0.0))]
+    #[allow(clippy::too_many_arguments, non_snake_case)]
+    fn ik<'py>(slf: &Bound<'py, Self>, T: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, method: &str, tol: f64, tol_orientation: Option<f64>, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<&Bound<'py, PyAny>>, nullspace_gain: f64) -> PyResult<PyIkSolution> {
+        let opts = options(method, tol, tol_orientation.unwrap_or(tol), max_iterations, max_restarts, seed, mask_rows(mask)?, nullspace_gain)?;
+        let (q, report) = solve(slf, T, q0, &opts)?;
+        Ok(PyIkSolution::new(q, report))
     }
 
-    /// Every closed-form solution of one pose `target` (4, 4), nearest `q0` first:
-    /// (q (k, n), rows (k, 3) = [singular, position_error, orientation_error], reason code).
-    #[pyo3(signature = (target, q0 = None, tol_position = 1e-10, tol_orientation = 1e-10))]
-    fn _ik_all<'py>(&mut self, py: Python<'py>, target: &Bound<'py, PyAny>, q0: Option<&Bound<'py, PyAny>>, tol_position: f64, tol_orientation: f64) -> PyResult<(Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>, usize)> {
+    /// Every closed-form solution for the world tool pose `T` (4, 4): an IKSolutions with `q`
+    /// (k, n) inside the joint limits (revolute joints take the 2*pi shift nearest `q0`),
+    /// sorted by circular distance to `q0` (default zero), each verified by forward kinematics
+    /// within `tol` (m) and `tol_orientation` (rad, default `tol`). Raises if the robot has no
+    /// closed form.
+    #[pyo3(signature = (T, q0 = None, *, tol = 1e-10, tol_orientation = None))]
+    #[allow(non_snake_case)]
+    fn ik_all(&mut self, py: Python<'_>, T: &Bound<'_, PyAny>, q0: Option<&Bound<'_, PyAny>>, tol: f64, tol_orientation: Option<f64>) -> PyResult<PyIkSolutions> {
         let n = self.model.dof();
-        let t = f64_array(target, "T")?;
+        let t = f64_array(T, "T")?;
         if t.shape() != [4, 4] {
             return Err(shape_error("T", t.shape(), "(4, 4): ik_all solves one pose"));
         }
@@ -137,7 +181,7 @@ impl PyModel {
             Some(a) => Some(unsafe { a.as_slice()? }),
             None => None,
         };
-        let opts = IkOptions { tol_position, tol_orientation, ..IkOptions::default() };
+        let opts = IkOptions { tol_position: tol, tol_orientation: tol_orientation.unwrap_or(tol), ..IkOptions::default() };
         let all = ik::ik_all(&self.model, &mut self.data, &pose, q0_slice, &opts).py()?;
         let q = new_array(py, &[all.len], &[n]);
         let report = new_array(py, &[all.len], &[3]);
@@ -145,31 +189,35 @@ impl PyModel {
             qk.copy_from_slice(all.get(k));
             rk.copy_from_slice(&[all.singular[k] as u8 as f64, all.position_error[k], all.orientation_error[k]]);
         }
-        Ok((q, report, all.reason.code()))
+        Ok(PyIkSolutions::new(q, report, all.reason.code()))
     }
 
-    /// IK along a path of poses `targets` (k, 4, 4) (any (..., 4, 4), in row-major order), each
-    /// solution nearest the previous:
-    /// (q (k, n), report (k, 7)).
-    #[pyo3(signature = (targets, q0 = None, method = "auto", tol_position = 1e-10, tol_orientation = 1e-10, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 0.0))]
-    #[allow(clippy::too_many_arguments)]
-    fn _ik_path<'py>(&mut self, py: Python<'py>, targets: &Bound<'py, PyAny>, q0: Option<Vec<f64>>, method: &str, tol_position: f64, tol_orientation: f64, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<[bool; 6]>, nullspace_gain: f64) -> PyResult<Solved<'py>> {
+    /// IK along a path of poses `Ts` (k, 4, 4) (any (..., 4, 4), in row-major order): each
+    /// solution nearest the previous one (the first nearest `q0`), so a continuous branch is
+    /// followed without joint flips. The options are those of `ik`. Returns a batched
+    /// IKSolution (`q`: (k, n)).
+    #[pyo3(signature = (Ts, q0 = None, *, method = "auto", tol = 1e-10, tol_orientation = None, max_iterations = None, max_restarts = 100, seed = 0, mask = None, nullspace_gain = 0.0))]
+    #[allow(clippy::too_many_arguments, non_snake_case)]
+    fn ik_path(&mut self, py: Python<'_>, Ts: &Bound<'_, PyAny>, q0: Option<&Bound<'_, PyAny>>, method: &str, tol: f64, tol_orientation: Option<f64>, max_iterations: Option<usize>, max_restarts: usize, seed: u64, mask: Option<&Bound<'_, PyAny>>, nullspace_gain: f64) -> PyResult<PyIkSolution> {
         let n = self.model.dof();
-        let opts = options(method, tol_position, tol_orientation, max_iterations, max_restarts, seed, mask, nullspace_gain)?;
-        let rows = pose_rows(targets, "Ts")?;
+        let opts = options(method, tol, tol_orientation.unwrap_or(tol), max_iterations, max_restarts, seed, mask_rows(mask)?, nullspace_gain)?;
+        let rows = pose_rows(Ts, "Ts")?;
         let rows = rows.readonly();
         let poses: Vec<Pose> = rows.as_slice()?.chunks_exact(16).map(|m| read_pose(m, "Ts")).collect::<Result<_, _>>().py()?;
+        let q0 = q0.map(|q| f64_array(q, "q0")).transpose()?;
+        let q0 = q0.as_ref().map(|q| q.readonly());
+        let q0 = q0.as_ref().map(|q| q.as_slice()).transpose()?;
         let k = poses.len();
         let mut q = vec![0.0; k * n];
         let model = std::sync::Arc::clone(&self.model);
         let data = &mut self.data;
-        let reports = py.detach(|| ik::ik_path(&model, data, &poses, q0.as_deref(), &opts, &mut q)).py()?;
+        let reports = py.detach(|| ik::ik_path(&model, data, &poses, q0, &opts, &mut q)).py()?;
         let (q_out, report) = (new_array(py, &[k], &[n]), new_array(py, &[k], &[REPORT_LEN]));
         slice_mut(&q_out).copy_from_slice(&q);
         for (row, r) in slice_mut(&report).chunks_exact_mut(REPORT_LEN).zip(&reports) {
             write_report(r, row);
         }
-        Ok((q_out, report))
+        Ok(PyIkSolution::new(q_out, report))
     }
 
     /// The closed-form family ("planar-2r", "planar-3r", "spherical-wrist", "three-parallel")
@@ -180,10 +228,4 @@ impl PyModel {
             Err(why) => (None, Some(why)),
         }
     }
-}
-
-/// The reason messages, indexed by the packed reason code.
-#[pyfunction]
-pub fn ik_reasons() -> Vec<&'static str> {
-    Reason::ALL.iter().map(|r| r.message()).collect()
 }

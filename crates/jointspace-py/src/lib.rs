@@ -7,6 +7,7 @@ mod batched;
 mod convert;
 mod dynamics;
 mod ik;
+mod ik_result;
 mod kinematics;
 mod model;
 mod spatial;
@@ -19,12 +20,13 @@ use pyo3::prelude::*;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<model::PyModel>()?;
+    m.add_class::<ik_result::PyIkSolution>()?;
+    m.add_class::<ik_result::PyIkSolutions>()?;
     m.add_function(wrap_pyfunction!(model::zoo_model, m)?)?;
     m.add_function(wrap_pyfunction!(model::zoo_entries, m)?)?;
     m.add_function(wrap_pyfunction!(model::model_from_dh, m)?)?;
     m.add_function(wrap_pyfunction!(urdf::model_from_urdf, m)?)?;
     m.add_function(wrap_pyfunction!(kinematics::change_jacobian_frame, m)?)?;
-    m.add_function(wrap_pyfunction!(ik::ik_reasons, m)?)?;
     spatial::register(m)?;
     trajectory::register(m)?;
     Ok(())
