@@ -14,8 +14,8 @@ use crate::ik_result::{PyIkSolution, PyIkSolutions, REPORT_LEN};
 use crate::model::PyModel;
 
 
-/// What a solve returns to Python: q (..., n) and the report (..., REPORT_LEN).
-type Solved<'py> = (Bound<'py, PyArrayDyn<f64>>, Bound<'py, PyArrayDyn<f64>>);
+/// What a solve returns to Python: q (..., n) and the report rows, REPORT_LEN values a pose.
+type Solved<'py> = (Bound<'py, PyArrayDyn<f64>>, Vec<f64>);
 
 fn write_report(r: &IkReport, out: &mut [f64]) {
     out.copy_from_slice(&[r.success as u8 as f64, r.iterations as f64, r.restarts as f64, r.position_error, r.orientation_error, r.reason.code() as f64, r.singular as u8 as f64]);
@@ -46,20 +46,22 @@ fn single_pose<'py>(slf: &Bound<'py, PyModel>, target: &Bound<'py, PyAny>, q0: O
     let PyModel { model, data } = &mut *this;
     let n = model.dof();
     let pose = read_pose(t, "T").py()?;
-    let (q, report) = (new_array(slf.py(), &[], &[n]), new_array(slf.py(), &[], &[REPORT_LEN]));
+    let q = new_array(slf.py(), &[], &[n]);
     let r = ik::solve(model, data, &pose, q0, opts, slice_mut(&q)).py()?;
-    write_report(&r, slice_mut(&report));
+    let mut report = vec![0.0; REPORT_LEN];
+    write_report(&r, &mut report);
     Ok(Some((q, report)))
 }
 
-/// Packed rows (..., n + REPORT_LEN) split into q (..., n) and the report (..., REPORT_LEN).
+/// Packed rows (..., n + REPORT_LEN) split into q (..., n) and the report rows.
 fn split_rows<'py>(py: Python<'py>, rows: &Bound<'py, PyArrayDyn<f64>>, n: usize) -> PyResult<Solved<'py>> {
     let shape = rows.shape();
     let batch = &shape[..shape.len() - 1];
-    let (q, report) = (new_array(py, batch, &[n]), new_array(py, batch, &[REPORT_LEN]));
+    let q = new_array(py, batch, &[n]);
+    let mut report = vec![0.0; rows.len() / (n + REPORT_LEN) * REPORT_LEN];
     // SAFETY: `rows` was just made by the binding and is not shared yet.
     let packed = unsafe { rows.as_slice()? };
-    for ((row, qk), rk) in packed.chunks_exact(n + REPORT_LEN).zip(slice_mut(&q).chunks_exact_mut(n)).zip(slice_mut(&report).chunks_exact_mut(REPORT_LEN)) {
+    for ((row, qk), rk) in packed.chunks_exact(n + REPORT_LEN).zip(slice_mut(&q).chunks_exact_mut(n)).zip(report.chunks_exact_mut(REPORT_LEN)) {
         qk.copy_from_slice(&row[..n]);
         rk.copy_from_slice(&row[n..]);
     }
@@ -184,8 +186,8 @@ impl PyModel {
         let opts = IkOptions { tol_position: tol, tol_orientation: tol_orientation.unwrap_or(tol), ..IkOptions::default() };
         let all = ik::ik_all(&self.model, &mut self.data, &pose, q0_slice, &opts).py()?;
         let q = new_array(py, &[all.len], &[n]);
-        let report = new_array(py, &[all.len], &[3]);
-        for (k, (qk, rk)) in slice_mut(&q).chunks_exact_mut(n).zip(slice_mut(&report).chunks_exact_mut(3)).enumerate() {
+        let mut report = vec![0.0; 3 * all.len];
+        for (k, (qk, rk)) in slice_mut(&q).chunks_exact_mut(n).zip(report.chunks_exact_mut(3)).enumerate() {
             qk.copy_from_slice(all.get(k));
             rk.copy_from_slice(&[all.singular[k] as u8 as f64, all.position_error[k], all.orientation_error[k]]);
         }
@@ -212,9 +214,10 @@ impl PyModel {
         let model = std::sync::Arc::clone(&self.model);
         let data = &mut self.data;
         let reports = py.detach(|| ik::ik_path(&model, data, &poses, q0, &opts, &mut q)).py()?;
-        let (q_out, report) = (new_array(py, &[k], &[n]), new_array(py, &[k], &[REPORT_LEN]));
+        let q_out = new_array(py, &[k], &[n]);
         slice_mut(&q_out).copy_from_slice(&q);
-        for (row, r) in slice_mut(&report).chunks_exact_mut(REPORT_LEN).zip(&reports) {
+        let mut report = vec![0.0; k * REPORT_LEN];
+        for (row, r) in report.chunks_exact_mut(REPORT_LEN).zip(&reports) {
             write_report(r, row);
         }
         Ok(PyIkSolution::new(q_out, report))

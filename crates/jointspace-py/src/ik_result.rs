@@ -1,6 +1,6 @@
 //! The IK result records `jointspace.IKSolution` and `jointspace.IKSolutions`, made here so that
-//! a solve crosses the Python boundary once: q is a plain attribute, the other fields are read
-//! from one report array on access.
+//! a solve crosses the Python boundary once: q is the one array made per solve, the other
+//! fields are made from the report on access.
 
 use jointspace::ik::Reason;
 use numpy::{Element, PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
@@ -29,13 +29,13 @@ pub struct PyIkSolution {
     /// Joint values (n,) or (..., n), rad or m.
     #[pyo3(get)]
     q: Py<PyArrayDyn<f64>>,
-    /// Report rows (REPORT_LEN,) or (..., REPORT_LEN).
-    report: Py<PyArrayDyn<f64>>,
+    /// Report rows, REPORT_LEN values a pose, in the batch's row-major order.
+    report: Vec<f64>,
 }
 
 impl PyIkSolution {
-    pub fn new(q: Bound<'_, PyArrayDyn<f64>>, report: Bound<'_, PyArrayDyn<f64>>) -> Self {
-        PyIkSolution { q: q.unbind(), report: report.unbind() }
+    pub fn new(q: Bound<'_, PyArrayDyn<f64>>, report: Vec<f64>) -> Self {
+        PyIkSolution { q: q.unbind(), report }
     }
 
     /// Field `k` of the report: `scalar(v)` for one pose, else an array of `element(v)` with
@@ -45,16 +45,12 @@ impl PyIkSolution {
         S: IntoPyObject<'py>,
         E: Element,
     {
-        let report = self.report.bind(py);
-        // SAFETY: the report was filled by the binding and is never handed out, so nothing
-        // else writes it.
-        let values = unsafe { report.as_slice()? };
-        if report.ndim() == 1 {
-            return scalar(values[k]).into_py_any(py);
+        let q = self.q.bind(py);
+        if q.ndim() == 1 {
+            return scalar(self.report[k]).into_py_any(py);
         }
-        let batch = &report.shape()[..report.ndim() - 1];
-        let column: Vec<E> = values.chunks_exact(REPORT_LEN).map(|row| element(row[k])).collect();
-        Ok(PyArray1::from_vec(py, column).reshape(batch)?.into_any().unbind())
+        let column: Vec<E> = self.report.chunks_exact(REPORT_LEN).map(|row| element(row[k])).collect();
+        Ok(PyArray1::from_vec(py, column).reshape(&q.shape()[..q.ndim() - 1])?.into_any().unbind())
     }
 
     fn single(&self, py: Python<'_>) -> bool {
@@ -114,18 +110,16 @@ impl PyIkSolution {
     }
 
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        let report = self.report.bind(py);
-        // SAFETY: as in `field`.
-        let values = unsafe { report.as_slice()? };
+        let values = &self.report;
+        let q = self.q.bind(py);
         if !self.single(py) {
-            let batch: Vec<String> = report.shape()[..report.ndim() - 1].iter().map(usize::to_string).collect();
+            let batch: Vec<String> = q.shape()[..q.ndim() - 1].iter().map(usize::to_string).collect();
             let batch = if batch.len() == 1 { format!("{},", batch[0]) } else { batch.join(", ") };
             let solved = values.chunks_exact(REPORT_LEN).filter(|row| row[0] > 0.5).count();
             let total = values.len() / REPORT_LEN;
             return Ok(format!("IKSolution(batch ({batch}), {solved} of {total} succeeded)"));
         }
-        let q = self.q.bind(py);
-        // SAFETY: as in `field`; q is never written after the solve.
+        // SAFETY: the GIL is held while q is read.
         let q: Vec<String> = unsafe { q.as_slice()? }.iter().map(|v| format!("{}", (v * 1e6).round() / 1e6)).collect();
         let success = if values[0] > 0.5 { "True" } else { "False" };
         Ok(format!(
@@ -150,21 +144,19 @@ pub struct PyIkSolutions {
     /// Solutions (k, n), rad or m.
     #[pyo3(get)]
     q: Py<PyArrayDyn<f64>>,
-    /// Per solution: [singular, position_error, orientation_error] (k, 3).
-    report: Py<PyArrayDyn<f64>>,
+    /// Per solution: [singular, position_error, orientation_error], row-major (k × 3).
+    report: Vec<f64>,
     code: usize,
 }
 
 impl PyIkSolutions {
-    pub fn new(q: Bound<'_, PyArrayDyn<f64>>, report: Bound<'_, PyArrayDyn<f64>>, code: usize) -> Self {
-        PyIkSolutions { q: q.unbind(), report: report.unbind(), code }
+    pub fn new(q: Bound<'_, PyArrayDyn<f64>>, report: Vec<f64>, code: usize) -> Self {
+        PyIkSolutions { q: q.unbind(), report, code }
     }
 
     /// Column `k` of the per-solution report as a (k,) array of `element(v)`.
-    fn column<'py, E: Element>(&self, py: Python<'py>, k: usize, element: impl Fn(f64) -> E) -> PyResult<Bound<'py, PyArray1<E>>> {
-        // SAFETY: the report was filled by the binding and is never handed out.
-        let values = unsafe { self.report.bind(py).as_slice()? };
-        Ok(PyArray1::from_vec(py, values.chunks_exact(3).map(|row| element(row[k])).collect()))
+    fn column<'py, E: Element>(&self, py: Python<'py>, k: usize, element: impl Fn(f64) -> E) -> Bound<'py, PyArray1<E>> {
+        PyArray1::from_vec(py, self.report.chunks_exact(3).map(|row| element(row[k])).collect())
     }
 }
 
@@ -172,19 +164,19 @@ impl PyIkSolutions {
 impl PyIkSolutions {
     /// Per solution: on a singularity (k,).
     #[getter]
-    fn singular<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<bool>>> {
+    fn singular<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
         self.column(py, 0, |v| v > 0.5)
     }
 
     /// Per solution: position residual (k,), m.
     #[getter]
-    fn position_error<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn position_error<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         self.column(py, 1, |v| v)
     }
 
     /// Per solution: orientation residual (k,), rad.
     #[getter]
-    fn orientation_error<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn orientation_error<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         self.column(py, 2, |v| v)
     }
 
