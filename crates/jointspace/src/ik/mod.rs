@@ -293,10 +293,10 @@ fn analytic_all(model: &Model, data: &mut Data, target: &Pose, q0: Option<&[f64]
         Ok(gf) => *gf,
         Err(why) => return Err(Error::invalid_argument("method", format!("model '{}' has no closed form: {why}", model.name()))),
     };
-    let mut cands = data.ik.candidates;
-    analytic::candidates(&g, &fam, target, &mut cands);
+    let cands = &mut data.ik.candidates;
+    analytic::candidates(&g, &fam, target, cands);
     let mask = if fam == Family::Planar2R { [true, true, true, false, false, false] } else { [true; 6] };
-    Ok(select::verify_and_sort(model, target, q0, opts, &cands, &mask))
+    Ok(select::verify_and_sort(model, target, q0, opts, cands, &mask))
 }
 
 /// One solution for the world pose `target`, written into `q_out` (length n).
