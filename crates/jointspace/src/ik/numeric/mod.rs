@@ -87,7 +87,7 @@ pub(crate) struct Ctx<'a> {
     pub b: Buffers,
     /// LM damping state, carried between iterations.
     pub lambda: f64,
-    /// J W Jᵀ of the current Jacobian ([`step::gram`]), set by each linearisation.
+    /// J Jᵀ of the current task Jacobian ([`step::gram`]), set by each linearisation.
     pub gram: step::Mat6,
 }
 
@@ -149,10 +149,18 @@ impl Ctx<'_> {
         }
     }
 
-    /// After a new Jacobian: its exact orientation rows and its Gram matrix J W Jᵀ.
+    /// After a new Jacobian: its exact orientation rows, the rows outside the task zeroed (the
+    /// task Jacobian W J), and its Gram matrix W J Jᵀ W.
     fn finish_linearization(&mut self, r: &Residual) {
         self.orientation_rows(r);
-        self.gram = step::gram(&self.data.jacobian, &self.w);
+        if self.m < 6 {
+            for col in self.data.jacobian.as_mut_slice().chunks_exact_mut(6) {
+                for (v, w) in col.iter_mut().zip(&self.w) {
+                    *v *= w;
+                }
+            }
+        }
+        self.gram = step::gram(&self.data.jacobian);
     }
 
     /// Turns the angular rows J_ω of the Jacobian into the exact derivative of the orientation

@@ -69,20 +69,18 @@ fn solve(l: &Mat6, inv: &[f64; 6], b: &[f64; 6]) -> [f64; 6] {
     [x0, x1, x2, x3, x4, x5]
 }
 
-/// Column k of J (6 entries, column-major storage), rows weighted by `w`.
+/// Column k of J (6 entries, column-major storage).
 #[inline]
-fn column(j: &[f64], w: &[f64; 6], k: usize) -> [f64; 6] {
-    let c = &j[6 * k..6 * k + 6];
-    [w[0] * c[0], w[1] * c[1], w[2] * c[2], w[3] * c[3], w[4] * c[4], w[5] * c[5]]
+fn column(j: &[f64], k: usize) -> &[f64; 6] {
+    j[6 * k..6 * k + 6].try_into().expect("a Jacobian column has six rows")
 }
 
-/// G = J W Jᵀ (6×6; `w` the 0/1 row weights), the Gram matrix every step of one linearisation
-/// starts from.
-pub(crate) fn gram(j: &Matrix6xX<f64>, w: &[f64; 6]) -> Mat6 {
+/// G = J Jᵀ (6×6), the Gram matrix every step of one linearisation starts from.
+pub(crate) fn gram(j: &Matrix6xX<f64>) -> Mat6 {
     // rows padded to 8 so that the accumulation vectorises and stays in registers
     let mut acc = [[0.0f64; 8]; 6];
     for col in j.as_slice().chunks_exact(6) {
-        let c = [w[0] * col[0], w[1] * col[1], w[2] * col[2], w[3] * col[3], w[4] * col[4], w[5] * col[5], 0.0, 0.0];
+        let c = [col[0], col[1], col[2], col[3], col[4], col[5], 0.0, 0.0];
         for r in 0..6 {
             for s in 0..8 {
                 acc[r][s] += c[r] * c[s];
@@ -99,8 +97,8 @@ pub(crate) fn gram(j: &Matrix6xX<f64>, w: &[f64; 6]) -> Mat6 {
 /// Solves the damped normal equations for the step dq into `dq`, over the joints whose column
 /// weight `cols[k]` is 1 (0 locks joint k: dq_k = 0): with J_c = J diag(cols),
 /// dq = J_cᵀ(J_c J_cᵀ + λI)⁻¹ e when n ≥ m (the minimum-norm step, J⁺e at λ = 0), else
-/// dq = (J_cᵀJ_c + λI)⁻¹ J_cᵀ e (least squares). Rows of J and e are weighted by `w` (0 or 1;
-/// e is already weighted); `g` is [`gram`] of J. Adds the null-space motion
+/// dq = (J_cᵀJ_c + λI)⁻¹ J_cᵀ e (least squares). The rows of J and e outside the task (`w`
+/// 0) are zero; `g` is [`gram`] of J. Adds the null-space motion
 /// (I − J_c⁺J_c) z over the free joints when n > m and `z` is given. Returns false if singular.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn damped_step(j: &Matrix6xX<f64>, g: &Mat6, w: &[f64; 6], m: usize, e: &Vector6<f64>, lambda: f64, cols: &[f64], dq: &mut [f64], z: Option<&[f64]>) -> bool {
@@ -111,7 +109,7 @@ pub(crate) fn damped_step(j: &Matrix6xX<f64>, g: &Mat6, w: &[f64; 6], m: usize, 
         // A = J_c W J_cᵀ + λI (masked rows: identity): G less the locked columns
         a = *g;
         for k in (0..n).filter(|&k| cols[k] == 0.0) {
-            let c = column(js, w, k);
+            let c = column(js, k);
             for r in 0..6 {
                 for s in 0..6 {
                     a[r][s] -= c[r] * c[s];
@@ -124,21 +122,21 @@ pub(crate) fn damped_step(j: &Matrix6xX<f64>, g: &Mat6, w: &[f64; 6], m: usize, 
         let Some(inv) = cholesky(&mut a) else { return false };
         let y = solve(&a, &inv, &[e[0], e[1], e[2], e[3], e[4], e[5]]);
         for (k, (d, &ck)) in dq.iter_mut().zip(cols).enumerate() {
-            let c = column(js, w, k);
+            let c = column(js, k);
             *d = ck * (c[0] * y[0] + c[1] * y[1] + c[2] * y[2] + c[3] * y[3] + c[4] * y[4] + c[5] * y[5]);
         }
         if let (Some(z), true) = (z, n > m) {
             // (I − J_c⁺J_c) z = z − J_cᵀ (J_c J_cᵀ + λI)⁻¹ J_c z, on the free joints
             let mut jz = [0.0; 6];
             for (k, (&zk, &ck)) in z.iter().zip(cols).enumerate() {
-                let c = column(js, w, k);
+                let c = column(js, k);
                 for r in 0..6 {
                     jz[r] += c[r] * ck * zk;
                 }
             }
             let y = solve(&a, &inv, &jz);
             for (k, ((d, &zk), &ck)) in dq.iter_mut().zip(z).zip(cols).enumerate() {
-                let c = column(js, w, k);
+                let c = column(js, k);
                 *d += ck * (zk - (c[0] * y[0] + c[1] * y[1] + c[2] * y[2] + c[3] * y[3] + c[4] * y[4] + c[5] * y[5]));
             }
         }
@@ -154,12 +152,12 @@ pub(crate) fn damped_step(j: &Matrix6xX<f64>, g: &Mat6, w: &[f64; 6], m: usize, 
                 a[p][p] = 1.0;
                 continue;
             }
-            let cp = column(js, w, p);
+            let cp = column(js, p);
             for c in 0..=p {
                 if cols[c] == 0.0 {
                     continue;
                 }
-                let cc = column(js, w, c);
+                let cc = column(js, c);
                 a[p][c] = (0..6).map(|r| cp[r] * cc[r]).sum();
             }
             a[p][p] += lambda;
@@ -182,34 +180,34 @@ pub(crate) fn damped_step(j: &Matrix6xX<f64>, g: &Mat6, w: &[f64; 6], m: usize, 
 /// task. Writes dq into `b.dq` and the trial q + dq, inside the limits, into `b.trial`.
 /// Returns false if the normal equations are singular.
 pub(crate) fn bounded_step(ctx: &mut Ctx, e: &Vector6<f64>, lambda: f64, use_z: bool) -> bool {
-    let n = ctx.model.dof();
     let joints = ctx.model.joints();
     let j = &ctx.data.jacobian;
     let b = &mut ctx.b;
-    b.cols.fill(1.0);
+    let (q, trial, dq, cols) = (b.q.as_slice(), b.trial.as_mut_slice(), b.dq.as_mut_slice(), b.cols.as_mut_slice());
+    let z = if use_z { Some(b.z.as_slice()) } else { None };
+    cols.fill(1.0);
     let mut rest = *e;
-    for _ in 0..=n {
-        let z = if use_z { Some(b.z.as_slice()) } else { None };
-        if !damped_step(j, &ctx.gram, &ctx.w, ctx.m, &rest, lambda, b.cols.as_slice(), b.dq.as_mut_slice(), z) {
+    for _ in 0..=joints.len() {
+        if !damped_step(j, &ctx.gram, &ctx.w, ctx.m, &rest, lambda, cols, dq, z) {
             return false;
         }
         let mut locked_any = false;
-        for k in 0..n {
-            if b.cols[k] == 0.0 {
-                b.dq[k] = b.trial[k] - b.q[k]; // the locked joint's move to its limit
+        for (k, joint) in joints.iter().enumerate() {
+            if cols[k] == 0.0 {
+                dq[k] = trial[k] - q[k]; // the locked joint's move to its limit
                 continue;
             }
-            let v = b.q[k] + b.dq[k];
-            match limits::wrapped(&joints[k], v) {
-                Some(inside) => b.trial[k] = inside,
+            let v = q[k] + dq[k];
+            match limits::wrapped(joint, v) {
+                Some(inside) => trial[k] = inside,
                 None if v.is_finite() => {
-                    let limit = v.clamp(joints[k].limits.lower, joints[k].limits.upper);
-                    let moved = limit - b.q[k];
-                    b.trial[k] = limit;
-                    b.dq[k] = moved;
-                    b.cols[k] = 0.0;
+                    let limit = v.clamp(joint.limits.lower, joint.limits.upper);
+                    let moved = limit - q[k];
+                    trial[k] = limit;
+                    dq[k] = moved;
+                    cols[k] = 0.0;
                     // e ← e − J_k Δq_k: the task part the locked joint still does
-                    let c = column(j.as_slice(), &ctx.w, k);
+                    let c = column(j.as_slice(), k);
                     for r in 0..6 {
                         rest[r] -= c[r] * moved;
                     }
