@@ -21,7 +21,7 @@ use crate::spatial::Pose;
 pub const MAX_SOLUTIONS: usize = 8;
 
 /// A joint angle θ as the unit complex number cos θ + i sin θ: the subproblems produce sin θ
-/// and cos θ algebraically, rotations use them directly, and θ itself (`angle()`, in (−π, π])
+/// and cos θ algebraically, rotations use them directly, and θ itself ([`angle`], in (−π, π])
 /// is taken once per joint, so no closed form calls sin or cos.
 pub type Turn = UnitComplex<f64>;
 
@@ -29,6 +29,13 @@ pub type Turn = UnitComplex<f64>;
 #[inline]
 pub(crate) fn turn(c: f64, s: f64) -> Turn {
     UnitComplex::from_cos_sin_unchecked(c, s)
+}
+
+/// The angle of `z` in (−π, π]: atan2(sin, cos) by the `libm` crate (musl's, < 1 ulp), which
+/// inlines; through the platform's libm call ik_all took 4–5 % longer.
+#[inline]
+pub(crate) fn angle(z: &Turn) -> f64 {
+    libm::atan2(z.im, z.re)
 }
 
 /// `z` for sign +1, its conjugate (the angle −θ) for sign −1.

@@ -29,7 +29,7 @@ pub(crate) fn solve(g: &Geometry, b: &Vector3<f64>, target: &Pose, out: &mut Can
     let mut turns = [Turn::identity(); MAX_JOINTS];
     let mut q = [0.0; MAX_JOINTS];
     for z1 in t1.as_slice() {
-        q[0] = z1.angle();
+        q[0] = super::angle(&z1);
         let r1t = rot(&h[0], z1).inverse();
         let a = r1t * r06; // = rot(h₂, θ) R₅ R₆
         let a_h6 = a * h[5];
@@ -41,7 +41,7 @@ pub(crate) fn solve(g: &Geometry, b: &Vector3<f64>, target: &Pose, out: &mut Can
         }
         let p1 = r1t * p06 - p12;
         for z5 in t5.as_slice() {
-            q[4] = z5.angle();
+            q[4] = super::angle(&z5);
             // rot(h₂, θ) R₅h₆ = A h₆
             let tt = sp1(&rotate(&h[4], z5, &h[5]), &a_h6, &h[1]);
             let theta = tt.z[0];
@@ -49,7 +49,7 @@ pub(crate) fn solve(g: &Geometry, b: &Vector3<f64>, target: &Pose, out: &mut Can
             // R₅R₆ = rot(h₂, θ)ᵀA and R₅ keeps h₅: rot(h₆, −q₆) h₅ = Aᵀ rot(h₂, θ) h₅
             let t6 = sp1(&h[4], &(a.inverse() * r234_h5), &h[5]);
             turns[5] = t6.z[0].conjugate();
-            q[5] = turns[5].angle();
+            q[5] = super::angle(&turns[5]);
             let delta = p1 - rotate(&h[1], &theta, &p45); // = R₂(p₂₃ + R₃p₃₄)
             let t3 = sp3(&p34, &(-p23), &h[2], delta.norm());
             if t3.approximate {
@@ -66,7 +66,7 @@ pub(crate) fn solve(g: &Geometry, b: &Vector3<f64>, target: &Pose, out: &mut Can
                 turns[3] = signed(theta * z2.conjugate() * signed(*z3, s3).conjugate(), s4);
                 turns[4] = *z5;
                 for i in 1..4 {
-                    q[i] = turns[i].angle();
+                    q[i] = super::angle(&turns[i]);
                 }
                 out.push(&q, &turns, tt.degenerate || t1.len == 1 || t5.len == 1 || t3.len == 1 || t2.degenerate);
             }

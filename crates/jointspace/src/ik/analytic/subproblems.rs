@@ -29,7 +29,7 @@ impl Angles {
     }
     /// Solution i in rad, in (−π, π].
     pub fn angle(&self, i: usize) -> f64 {
-        self.z[i].angle()
+        super::angle(&self.z[i])
     }
     /// The solutions as a slice.
     pub fn as_slice(&self) -> &[Turn] {
