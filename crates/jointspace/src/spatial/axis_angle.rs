@@ -49,7 +49,7 @@ pub fn rotation_log(r: &Rotation3<f64>) -> Vector3<f64> {
         let s2 = sin * sin;
         sin * (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0)))
     } else {
-        sin.atan2(cos)
+        libm::atan2(sin, cos)
     };
     if theta < 1e-6 {
         // θ/sin θ = 1 + θ²/6 + O(θ⁴)

@@ -179,7 +179,7 @@ impl Ctx<'_> {
             return; // J_r⁻¹ = I + O(θ): below the tolerances' reach
         }
         // 1/θ² − cot(θ/2)/(2θ), = 1/12 + θ²/720 + … for small θ (cancellation below 1e-3)
-        let c = if theta < 1e-3 { 1.0 / 12.0 + theta * theta / 720.0 } else { 1.0 / (theta * theta) - 1.0 / (2.0 * theta * (0.5 * theta).tan()) };
+        let c = if theta < 1e-3 { 1.0 / 12.0 + theta * theta / 720.0 } else { 1.0 / (theta * theta) - 1.0 / (2.0 * theta * libm::tan(0.5 * theta)) };
         let k = crate::spatial::skew(&phi);
         let m = nalgebra::Matrix3::identity() + k * 0.5 + k * k * c;
         for col in 0..self.model.dof() {
