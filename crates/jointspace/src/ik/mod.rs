@@ -295,8 +295,8 @@ fn analytic_all(model: &Model, data: &mut Data, target: &Pose, q0: Option<&[f64]
     };
     let cands = &mut data.ik.candidates;
     analytic::candidates(&g, &fam, target, cands);
-    let mask = if fam == Family::Planar2R { [true, true, true, false, false, false] } else { [true; 6] };
-    Ok(select::verify_and_sort(model, target, q0, opts, cands, &mask))
+    // the planar 2R arm places a point: its closed form solves the position only
+    Ok(select::verify_and_sort(model, target, q0, opts, cands, fam == Family::Planar2R))
 }
 
 /// One solution for the world pose `target`, written into `q_out` (length n).

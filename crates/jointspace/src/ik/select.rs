@@ -2,7 +2,6 @@
 //! of each revolute joint that fits its limits, and sorting by distance to a reference.
 
 use super::analytic::{Candidates, MAX_JOINTS};
-use super::numeric::residual;
 use super::{AnalyticSolutions, IkOptions, Reason};
 use crate::kinematics::forward::serial_tool_pose;
 use crate::model::{Joint, JointKind, Model};
@@ -41,6 +40,9 @@ pub fn fit_into_limits(model: &Model, q: &mut [f64], reference: &[f64]) -> bool 
     let tau = std::f64::consts::TAU;
     for ((v, j), r) in q.iter_mut().zip(model.joints()).zip(reference) {
         let (l, u) = (j.limits.lower, j.limits.upper);
+        if j.kind == JointKind::Revolute && (r - *v).abs() <= std::f64::consts::PI && *v >= l && *v <= u {
+            continue; // the usual case: inside, and already the shift nearest the reference
+        }
         if j.kind == JointKind::Prismatic {
             if !j.limits.contains(*v, TOL) {
                 return false;
@@ -89,17 +91,30 @@ fn joint_difference(joint: &Joint, x: f64, y: f64) -> f64 {
     if joint.kind == JointKind::Revolute { super::analytic::wrap(x - y) } else { x - y }
 }
 
-/// Verifies each candidate by FK (within the options' tolerances, rows in `mask`), fits it
-/// into the limits nearest `q0` (zero if `None`), drops duplicates, sorts by distance.
-pub(crate) fn verify_and_sort(model: &Model, target: &Pose, q0: Option<&[f64]>, opts: &IkOptions, cands: &Candidates, mask: &[bool; 6]) -> AnalyticSolutions {
+/// Position error ‖p_T − p‖ (m) and orientation error θ (rad, the angle of R_Tᵀ R) of `actual`
+/// against `target`; θ = 0 when `position_only`. θ comes from the chord: ‖R_T − R‖_F² =
+/// 2 tr(I − R_Tᵀ R) = 8 sin²(θ/2), so θ = 2 asin(‖R_T − R‖_F / √8) — no matrix product or
+/// logarithm per candidate.
+fn pose_error(target: &Pose, actual: &Pose, position_only: bool) -> (f64, f64) {
+    let position = (target.translation.vector - actual.translation.vector).norm();
+    if position_only {
+        return (position, 0.0);
+    }
+    let half_sin = ((target.rotation.matrix() - actual.rotation.matrix()).norm() / 8f64.sqrt()).min(1.0);
+    // asin by its series below 1e-3 (the next term, 5x⁷/112, is below 1e-19 relative)
+    let s2 = half_sin * half_sin;
+    let half = if half_sin < 1e-3 { half_sin * (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0))) } else { libm::asin(half_sin) };
+    (position, 2.0 * half)
+}
+
+/// Verifies each candidate by FK (within the options' tolerances; the position only when
+/// `position_only`), fits it into the limits nearest `q0` (zero if `None`), drops duplicates,
+/// sorts by distance.
+pub(crate) fn verify_and_sort(model: &Model, target: &Pose, q0: Option<&[f64]>, opts: &IkOptions, cands: &Candidates, position_only: bool) -> AnalyticSolutions {
     let n = model.dof();
     let mut reference = [0.0; MAX_JOINTS];
     if let Some(q0) = q0 {
         reference[..n].copy_from_slice(q0);
-    }
-    let mut w = [0.0; 6];
-    for (wi, &m) in w.iter_mut().zip(mask) {
-        *wi = if m { 1.0 } else { 0.0 };
     }
     let mut out = AnalyticSolutions { n, len: 0, q: [[0.0; MAX_JOINTS]; 8], singular: [false; 8], position_error: [0.0; 8], orientation_error: [0.0; 8], reason: Reason::Unreachable };
     let mut distance = [0.0; 8];
@@ -111,8 +126,8 @@ pub(crate) fn verify_and_sort(model: &Model, target: &Pose, q0: Option<&[f64]>, 
         // before the first one that differs from the previous candidate are still valid.
         let first = if k == 0 { 0 } else { (0..n).find(|&i| cands.q[k][i] != cands.q[k - 1][i]).unwrap_or(n) };
         let tool = serial_tool_pose(model, &mut world, &cands.turns[k], &q, first);
-        let r = residual(target, &tool, &w);
-        if !(r.position <= opts.tol_position && r.orientation <= opts.tol_orientation) {
+        let (position_error, orientation_error) = pose_error(target, &tool, position_only);
+        if !(position_error <= opts.tol_position && orientation_error <= opts.tol_orientation) {
             continue;
         }
         verified += 1;
@@ -135,8 +150,8 @@ pub(crate) fn verify_and_sort(model: &Model, target: &Pose, q0: Option<&[f64]>, 
         }
         out.q[i] = q;
         out.singular[i] = cands.singular[k];
-        out.position_error[i] = r.position;
-        out.orientation_error[i] = r.orientation;
+        out.position_error[i] = position_error;
+        out.orientation_error[i] = orientation_error;
         distance[i] = d;
         out.len += 1;
     }
