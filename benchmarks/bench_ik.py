@@ -7,7 +7,8 @@ error < 1e-6 m, orientation error < 1e-6 rad and q inside the limits, checked he
 for every solver; "reached" drops the limit condition. Times are per call from Python
 (perf_counter around the call only; a peer's target conversion, e.g. TRAC-IK's quaternion, is
 done before): median, mean, and mean of the failed calls. Solvers: ours (auto, dls, newton,
-hybrid; default tol 1e-10), RTB's C++ ik_LM/ik_NR/ik_GN (tol 5e-13 on ½‖e‖², joint limits on),
+hybrid; tol 7e-7 m and rad, so ‖e‖ < 1e-6 as RTB's bound), RTB's C++ ik_LM/ik_NR/ik_GN (tol 5e-13 on ½‖e‖²,
+i.e. ‖e‖ < 1e-6 over the 6-vector e; joint limits on),
 TRAC-IK (Speed, 5 ms, eps 5e-7 a component, limits re-set in double precision), Pinocchio's
 documented CLIK loop (eps 1e-7, IT_MAX 1000, DT 0.1, damp 1e-12, no limit handling), ikpy
 (orientation "all", tol 1e-12; first 100 targets only: slow). TRAC-IK, Pinocchio and ikpy read
@@ -48,6 +49,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import ik_peers as peers  # noqa: E402
 
 TOL = 1e-6
+#: Our tolerance on the position (m) and the orientation (rad) error: with both under it,
+#: ‖e‖ < √2 · 7e-7 < 1e-6, the bound RTB's tol=5e-13 on ½‖e‖² puts on the 6-vector e.
+OUR_TOL = 7e-7
 IKPY_TARGETS = 100
 ROBOTS = ("puma560", "ur5", "panda", "iiwa")
 
@@ -129,7 +133,7 @@ def numeric_rows(name: str, skip_slow: bool, n_targets: int):
     Ts = ours.fk(targets(ours, n_targets, 0))
     q = targets(ours, 3, 5)
     assert np.allclose(np.array([theirs.fkine(qi).A for qi in q]), ours.fk(q), atol=1e-9), f"RTB and our {name} disagree"
-    solvers = [(f"jointspace {m}", (lambda T: T, lambda T, q0, m=m: ours.ik(T, q0, method=m).q), n_targets) for m in ("auto", "dls", "newton", "hybrid")]
+    solvers = [(f"jointspace {m}", (lambda T: T, lambda T, q0, m=m: ours.ik(T, q0, method=m, tol=OUR_TOL).q), n_targets) for m in ("auto", "dls", "newton", "hybrid")]
     solvers += [(f"RTB {m}", peers.rtb_solver(theirs, m), n_targets) for m in ("ik_LM", "ik_NR", "ik_GN")]
     urdf = peers.urdf_of(ours)
     try:
@@ -206,7 +210,7 @@ def batched_worker(name: str, method: str, n: int) -> None:
     best, cpu = float("inf"), float("inf")
     for _ in range(3):
         t0, c0 = time.perf_counter(), time.process_time()
-        sol = ours.ik(Ts, q0s, method=method)
+        sol = ours.ik(Ts, q0s, method=method, tol=OUR_TOL)
         wall = time.perf_counter() - t0
         if wall < best:
             best, cpu = wall, time.process_time() - c0

@@ -52,15 +52,19 @@ const ZERO: f64 = 1e-12;
 /// assert!((a.angle(0) - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
 /// ```
 pub fn sp1(p1: &Vector3<f64>, p2: &Vector3<f64>, k: &Vector3<f64>) -> Angles {
-    let u = p1 - k * k.dot(p1);
-    let v = p2 - k * k.dot(p2);
-    let scale = p1.norm_squared().max(p2.norm_squared()).max(1.0);
-    let (c, s) = (u.dot(&v), k.dot(&u.cross(&v)));
+    // with u = p1⊥, v = p2⊥: uᵀv = p1ᵀp2 − (kᵀp1)(kᵀp2), kᵀ(u × v) = kᵀ(p1 × p2) and
+    // ‖u‖² = ‖p1‖² − (kᵀp1)², without forming u and v
+    let (k1, k2) = (k.dot(p1), k.dot(p2));
+    let (n1, n2) = (p1.norm_squared(), p2.norm_squared());
+    let c = p1.dot(p2) - k1 * k2;
+    let s = k.dot(&p1.cross(p2));
     let r = (c * c + s * s).sqrt();
-    if u.norm_squared() < ZERO * ZERO * scale || v.norm_squared() < ZERO * ZERO * scale || r == 0.0 {
+    let tiny = ZERO * ZERO * n1.max(n2).max(1.0);
+    if n1 - k1 * k1 < tiny || n2 - k2 * k2 < tiny || r == 0.0 {
         return Angles { degenerate: true, ..Angles::one(Turn::identity()) };
     }
-    Angles::one(turn(c / r, s / r))
+    let inv = 1.0 / r;
+    Angles::one(turn(c * inv, s * inv))
 }
 
 /// Subproblem 4: θ with hᵀ rot(k, θ) p = d (up to two).
