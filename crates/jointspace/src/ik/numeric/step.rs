@@ -75,6 +75,12 @@ fn column(j: &[f64], k: usize) -> &[f64; 6] {
     j[6 * k..6 * k + 6].try_into().expect("a Jacobian column has six rows")
 }
 
+/// cᵀy for a Jacobian column c (six rows).
+#[inline]
+fn dot6(c: &[f64], y: &[f64; 6]) -> f64 {
+    c[0] * y[0] + c[1] * y[1] + c[2] * y[2] + c[3] * y[3] + c[4] * y[4] + c[5] * y[5]
+}
+
 /// G = J Jᵀ (6×6), the Gram matrix every step of one linearisation starts from.
 pub(crate) fn gram(j: &Matrix6xX<f64>) -> Mat6 {
     // rows padded to 8 so that the accumulation vectorises and stays in registers
@@ -104,12 +110,10 @@ pub(crate) fn gram(j: &Matrix6xX<f64>) -> Mat6 {
 pub(crate) fn damped_step(j: &Matrix6xX<f64>, g: &Mat6, w: &[f64; 6], m: usize, e: &Vector6<f64>, lambda: f64, cols: &[f64], dq: &mut [f64], z: Option<&[f64]>) -> bool {
     let n = j.ncols();
     let js = j.as_slice();
-    let mut a: Mat6 = [[0.0; 6]; 6];
     if n >= m {
-        // A = J_c W J_cᵀ + λI (masked rows: identity): G less the locked columns
-        a = *g;
-        for k in (0..n).filter(|&k| cols[k] == 0.0) {
-            let c = column(js, k);
+        // A = J_c J_cᵀ + λI (rows outside the task: identity): G less the locked columns
+        let mut a = *g;
+        for (c, _) in js.chunks_exact(6).zip(cols).filter(|&(_, &ck)| ck == 0.0) {
             for r in 0..6 {
                 for s in 0..6 {
                     a[r][s] -= c[r] * c[s];
@@ -121,28 +125,26 @@ pub(crate) fn damped_step(j: &Matrix6xX<f64>, g: &Mat6, w: &[f64; 6], m: usize, 
         }
         let Some(inv) = cholesky(&mut a) else { return false };
         let y = solve(&a, &inv, &[e[0], e[1], e[2], e[3], e[4], e[5]]);
-        for (k, (d, &ck)) in dq.iter_mut().zip(cols).enumerate() {
-            let c = column(js, k);
-            *d = ck * (c[0] * y[0] + c[1] * y[1] + c[2] * y[2] + c[3] * y[3] + c[4] * y[4] + c[5] * y[5]);
+        for ((d, c), &ck) in dq.iter_mut().zip(js.chunks_exact(6)).zip(cols) {
+            *d = ck * dot6(c, &y);
         }
         if let (Some(z), true) = (z, n > m) {
             // (I − J_c⁺J_c) z = z − J_cᵀ (J_c J_cᵀ + λI)⁻¹ J_c z, on the free joints
             let mut jz = [0.0; 6];
-            for (k, (&zk, &ck)) in z.iter().zip(cols).enumerate() {
-                let c = column(js, k);
+            for ((c, &zk), &ck) in js.chunks_exact(6).zip(z).zip(cols) {
                 for r in 0..6 {
                     jz[r] += c[r] * ck * zk;
                 }
             }
             let y = solve(&a, &inv, &jz);
-            for (k, ((d, &zk), &ck)) in dq.iter_mut().zip(z).zip(cols).enumerate() {
-                let c = column(js, k);
-                *d += ck * (zk - (c[0] * y[0] + c[1] * y[1] + c[2] * y[2] + c[3] * y[3] + c[4] * y[4] + c[5] * y[5]));
+            for (((d, c), &zk), &ck) in dq.iter_mut().zip(js.chunks_exact(6)).zip(z).zip(cols) {
+                *d += ck * (zk - dot6(c, &y));
             }
         }
         true
     } else {
         // n < m ≤ 6: the n×n normal equations, padded to 6×6 (locked joints: identity rows).
+        let mut a: Mat6 = [[0.0; 6]; 6];
         let mut rhs = [0.0; 6];
         for (p, row) in a.iter_mut().enumerate().skip(n) {
             row[p] = 1.0;
