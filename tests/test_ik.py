@@ -157,3 +157,31 @@ def test_cli_prints_every_solution(capsys):
     code = cli_main(["ik", "puma560", "--pose", "3", "0", "0", "0", "0", "0"])
     out = capsys.readouterr().out
     assert code == 1 and "out of reach" in out
+
+
+def test_result_records_give_scalars_for_one_pose_and_arrays_for_a_batch():
+    puma = js.models.puma560()
+    rng = np.random.default_rng(4)
+    q = random_q(puma, rng, 6)
+    T = puma.fk(q).reshape(2, 3, 4, 4)
+    batch = puma.ik(T, method="dls")
+    assert batch.q.shape == (2, 3, 6)
+    for field in ("success", "iterations", "restarts", "position_error", "orientation_error", "reason", "singular"):
+        assert np.shape(getattr(batch, field)) == (2, 3), field
+    assert batch.success.dtype == bool and batch.iterations.dtype.kind == "i"
+    dp, _ = pose_error(puma.fk(batch.q), T)
+    assert np.allclose(batch.position_error, dp, atol=1e-12)
+    assert set(batch.reason.ravel()) == {"converged"} and len(batch) == 2
+    assert "6 of 6 succeeded" in repr(batch)
+    one = puma.ik(T[1, 2], q0=q[5], method="analytic")
+    assert one.success is True and one.singular is False and isinstance(one.iterations, int)
+    assert one.reason == "closed-form solution, verified by forward kinematics"
+    with pytest.raises(TypeError):
+        len(one)
+    every = puma.ik_all(T[0, 0])
+    assert [list(row) for row in every] == [list(row) for row in every.q] and np.array_equal(every[0], every.q[0])
+    assert every.singular.shape == every.position_error.shape == (len(every),)
+    assert isinstance(js.IKSolution, type) and isinstance(one, js.IKSolution) and isinstance(every, js.IKSolutions)
+    assert puma.ik(T[0, 0], mask="position").success and puma.ik(T[0, 0], mask="orientation").success
+    with pytest.raises(js.exceptions.UnknownNameError, match="unknown mask"):
+        puma.ik(T[0, 0], mask="elbow")
