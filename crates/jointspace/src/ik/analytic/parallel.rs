@@ -29,7 +29,7 @@ pub(crate) fn solve(g: &Geometry, b: &Vector3<f64>, target: &Pose, out: &mut Can
     let mut turns = [Turn::identity(); MAX_JOINTS];
     let mut q = [0.0; MAX_JOINTS];
     for z1 in t1.as_slice() {
-        q[0] = super::angle(&z1);
+        q[0] = super::angle(z1);
         let r1t = rot(&h[0], z1).inverse();
         let a = r1t * r06; // = rot(h₂, θ) R₅ R₆
         let a_h6 = a * h[5];
@@ -41,7 +41,7 @@ pub(crate) fn solve(g: &Geometry, b: &Vector3<f64>, target: &Pose, out: &mut Can
         }
         let p1 = r1t * p06 - p12;
         for z5 in t5.as_slice() {
-            q[4] = super::angle(&z5);
+            q[4] = super::angle(z5);
             // rot(h₂, θ) R₅h₆ = A h₆
             let tt = sp1(&rotate(&h[4], z5, &h[5]), &a_h6, &h[1]);
             let theta = tt.z[0];

@@ -51,7 +51,7 @@ pub(crate) fn solve(g: &Geometry, w: &Vector3<f64>, shoulder: &Shoulder, target:
                     return;
                 }
                 for (slot, z3) in third.iter_mut().zip(t3.as_slice()) {
-                    *slot = (super::angle(&z3), *z3, p23 + rotate(&g.h[2], z3, &p34));
+                    *slot = (super::angle(z3), *z3, p23 + rotate(&g.h[2], z3, &p34));
                 }
                 t3.len
             };
@@ -86,7 +86,7 @@ pub(crate) fn solve(g: &Geometry, w: &Vector3<f64>, shoulder: &Shoulder, target:
                 return;
             }
             for z1 in t1.as_slice() {
-                let q1 = super::angle(&z1);
+                let q1 = super::angle(z1);
                 let delta = rotate(&g.h[0], &z1.conjugate(), &p0w) - p12; // = R₂(p₂₃ + R₃p₃₄)
                 let t3 = sp3(&p34, &(-p23), &g.h[2], delta.norm());
                 if t3.approximate {
@@ -96,7 +96,7 @@ pub(crate) fn solve(g: &Geometry, w: &Vector3<f64>, shoulder: &Shoulder, target:
                 let r1 = rot(&g.h[0], z1);
                 for z3 in t3.as_slice() {
                     let t2 = sp1(&(p23 + rotate(&g.h[2], z3, &p34)), &delta, &g.h[1]);
-                    sol.q[..3].copy_from_slice(&[q1, t2.angle(0), super::angle(&z3)]);
+                    sol.q[..3].copy_from_slice(&[q1, t2.angle(0), super::angle(z3)]);
                     sol.turns[..3].copy_from_slice(&[*z1, t2.z[0], *z3]);
                     sol.r03 = r1 * rot(&g.h[1], &t2.z[0]) * rot(&g.h[2], z3);
                     sol.singular = t1.degenerate || t1.len == 1 || t3.len == 1 || t2.degenerate;

@@ -120,7 +120,7 @@ fn two_r(g: &Geometry, p_t: &Vector3<f64>, p2: &Vector3<f64>, out: &mut Candidat
         let turns = [z1, *z2, third(z1, *z2), Turn::identity(), Turn::identity(), Turn::identity()];
         let mut q = [0.0; MAX_JOINTS];
         for (qi, z) in q.iter_mut().zip(&turns).take(g.n) {
-            *qi = super::angle(&z);
+            *qi = super::angle(z);
         }
         out.push(&q, &turns, t1.degenerate || t2.len == 1);
     }
