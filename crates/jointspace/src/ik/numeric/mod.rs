@@ -245,8 +245,9 @@ pub(crate) fn solve(model: &Model, data: &mut Data, target: &Pose, q0: Option<&[
     }
     limits::project_into_limits(model, b.reference.as_mut_slice());
     let reach = data.ik.reach;
-    // every joint moves the tool (a serial chain), so Jacobian columns need no support test
-    let serial = model.joints().iter().enumerate().all(|(i, j)| j.parent == i.checked_sub(1));
+    // every joint moves the tool (a serial chain ending at the tip), so Jacobian columns need
+    // no support test
+    let serial = model.tip() + 1 == n && model.joints().iter().enumerate().all(|(i, j)| j.parent == i.checked_sub(1));
     let mut ctx = Ctx { model, data, target, w, m, b, lambda: 0.0, gram: [[0.0; 6]; 6] };
     let max_iterations = opts.max_iterations.unwrap_or(match method {
         IkMethod::Gradient => 2000,
