@@ -13,7 +13,6 @@ use crate::convert::{exception, f64_array, new_array, read_pose, slice_mut, Into
 use crate::ik_result::{PyIkSolution, PyIkSolutions, REPORT_LEN};
 use crate::model::PyModel;
 
-
 /// What a solve returns to Python: q (..., n) and the report rows, REPORT_LEN values a pose.
 type Solved<'py> = (Bound<'py, PyArrayDyn<f64>>, Vec<f64>);
 
