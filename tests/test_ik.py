@@ -185,3 +185,19 @@ def test_result_records_give_scalars_for_one_pose_and_arrays_for_a_batch():
     assert puma.ik(T[0, 0], mask="position").success and puma.ik(T[0, 0], mask="orientation").success
     with pytest.raises(js.exceptions.UnknownNameError, match="unknown mask"):
         puma.ik(T[0, 0], mask="elbow")
+
+
+def test_result_records_pickle_and_copy():
+    import copy
+    import pickle
+
+    puma = js.models.puma560()
+    q = random_q(puma, np.random.default_rng(5), 3)
+    T = puma.fk(q)
+    for record in (puma.ik(T[0], q[0]), puma.ik(T, method="dls"), puma.ik_all(T[1])):
+        for twin in (pickle.loads(pickle.dumps(record)), copy.deepcopy(record)):
+            assert type(twin) is type(record) and np.array_equal(twin.q, record.q)
+            for field in ("position_error", "orientation_error", "reason", "singular"):
+                assert np.array_equal(getattr(twin, field), getattr(record, field)), field
+    with pytest.raises(js.exceptions.ShapeError, match="report has 3 values"):
+        js.IKSolution(np.zeros(6), [1.0] * 3)

@@ -5,12 +5,19 @@
 use jointspace::ik::Reason;
 use numpy::{Element, PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::PyString;
+use pyo3::types::{PyString, PyType};
+
+use crate::convert::{exception, f64_array};
 use pyo3::IntoPyObjectExt;
 
 /// Values in a report row: success, iterations, restarts, position error, orientation error,
 /// reason code, singular.
 pub const REPORT_LEN: usize = 7;
+
+/// What `IKSolution.__reduce__` returns: the class and its constructor's (q, report).
+type Pickled<'py> = (Bound<'py, PyType>, (Py<PyArrayDyn<f64>>, Vec<f64>));
+/// What `IKSolutions.__reduce__` returns: the class and its constructor's (q, report, code).
+type PickledAll<'py> = (Bound<'py, PyType>, (Py<PyArrayDyn<f64>>, Vec<f64>, usize));
 
 /// The reason message of a packed reason code.
 fn reason_message(code: f64) -> &'static str {
@@ -60,6 +67,24 @@ impl PyIkSolution {
 
 #[pymethods]
 impl PyIkSolution {
+    /// Rebuilds a record from `q` (n,) or (..., n) and its report rows (7 values a pose:
+    /// success, iterations, restarts, position error, orientation error, reason code,
+    /// singular), as pickling stores it.
+    #[new]
+    fn py_new(q: &Bound<'_, PyAny>, report: Vec<f64>) -> PyResult<Self> {
+        let q = f64_array(q, "q")?;
+        let poses = q.shape().split_last().map_or(0, |(_, batch)| batch.iter().product::<usize>());
+        if q.ndim() == 0 || report.len() != poses * REPORT_LEN {
+            return Err(exception("ShapeError", format!("report has {} values, expected {REPORT_LEN} for each of the {poses} poses of q", report.len())));
+        }
+        Ok(PyIkSolution::new(q, report))
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> Pickled<'py> {
+        let this = slf.get();
+        (slf.get_type(), (this.q.clone_ref(slf.py()), this.report.clone()))
+    }
+
     /// Residuals under tolerance and q inside the limits (bool, or a bool array).
     #[getter]
     fn success(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
@@ -162,6 +187,22 @@ impl PyIkSolutions {
 
 #[pymethods]
 impl PyIkSolutions {
+    /// Rebuilds a record from `q` (k, n), its per-solution rows (3 values each: singular,
+    /// position error, orientation error) and the reason code, as pickling stores it.
+    #[new]
+    fn py_new(q: &Bound<'_, PyAny>, report: Vec<f64>, code: usize) -> PyResult<Self> {
+        let q = f64_array(q, "q")?;
+        if q.ndim() != 2 || report.len() != 3 * q.shape()[0] {
+            return Err(exception("ShapeError", format!("q must be (k, n) with 3 report values a solution, got q of shape {:?} and {} values", q.shape(), report.len())));
+        }
+        Ok(PyIkSolutions::new(q, report, code))
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PickledAll<'py> {
+        let this = slf.get();
+        (slf.get_type(), (this.q.clone_ref(slf.py()), this.report.clone(), this.code))
+    }
+
     /// Per solution: on a singularity (k,).
     #[getter]
     fn singular<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
