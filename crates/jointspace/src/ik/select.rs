@@ -5,6 +5,7 @@ use super::analytic::{Candidates, MAX_JOINTS};
 use super::{AnalyticSolutions, IkOptions, Reason};
 use crate::kinematics::forward::serial_tool_pose;
 use crate::model::{Joint, JointKind, Model};
+use crate::spatial::axis_angle::asin_small;
 use crate::spatial::Pose;
 
 /// Circular distance between joint vectors: revolute differences wrapped to [−π, π],
@@ -94,16 +95,15 @@ fn joint_difference(joint: &Joint, x: f64, y: f64) -> f64 {
 /// Position error ‖p_T − p‖ (m) and orientation error θ (rad, the angle of R_Tᵀ R) of `actual`
 /// against `target`; θ = 0 when `position_only`. θ comes from the chord: ‖R_T − R‖_F² =
 /// 2 tr(I − R_Tᵀ R) = 8 sin²(θ/2), so θ = 2 asin(‖R_T − R‖_F / √8) — no matrix product or
-/// logarithm per candidate.
+/// logarithm per candidate. Accurate to rounding for the small errors it verifies; near
+/// θ = π (where asin is ill-conditioned) to about 1e-8 rad.
 fn pose_error(target: &Pose, actual: &Pose, position_only: bool) -> (f64, f64) {
     let position = (target.translation.vector - actual.translation.vector).norm();
     if position_only {
         return (position, 0.0);
     }
     let half_sin = ((target.rotation.matrix() - actual.rotation.matrix()).norm() / 8f64.sqrt()).min(1.0);
-    // asin by its series below 1e-3 (the next term, 5x⁷/112, is below 1e-19 relative)
-    let s2 = half_sin * half_sin;
-    let half = if half_sin < 1e-3 { half_sin * (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0))) } else { libm::asin(half_sin) };
+    let half = if half_sin < 1e-3 { asin_small(half_sin) } else { libm::asin(half_sin) };
     (position, 2.0 * half)
 }
 
@@ -163,4 +163,26 @@ pub(crate) fn verify_and_sort(model: &Model, target: &Pose, q0: Option<&[f64]>, 
         Reason::Unreachable
     };
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spatial::{axis_angle::rodrigues, transl};
+    use nalgebra::Vector3;
+
+    /// The chord formula gives the rotation angle that produced the error, from 1e-9 rad up
+    /// to near π, and the plain distance between the origins.
+    #[test]
+    fn pose_error_is_the_angle_and_the_distance() {
+        let k = Vector3::new(0.3, -0.4, 0.8).normalize();
+        let target = transl(0.2, -0.1, 0.5) * Pose::from_parts(Default::default(), rodrigues(&Vector3::new(1.0, 2.0, 0.5).normalize(), 0.9));
+        for theta in [1e-9, 1e-5, 9e-4, 0.3, 2.0, 3.1] {
+            let actual = target * Pose::from_parts(nalgebra::Translation3::new(0.0, 0.03, -0.04), rodrigues(&k, theta));
+            let (p, o) = pose_error(&target, &actual, false);
+            assert!((p - 0.05).abs() < 1e-15, "{p}");
+            assert!((o - theta).abs() < 1e-15_f64.max(1e-13 * theta), "θ = {theta}: {o}");
+            assert_eq!(pose_error(&target, &actual, true).1, 0.0);
+        }
+    }
 }

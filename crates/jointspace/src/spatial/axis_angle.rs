@@ -44,10 +44,8 @@ pub fn rotation_log(r: &Rotation3<f64>) -> Vector3<f64> {
     let sin = v.norm();
     let cos = ((m.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
     let theta = if sin < 1e-3 && cos > 0.0 {
-        // θ = asin(sin θ) by its series (the next term, 5 sin⁷θ/112, is below 1e-19 relative):
         // no atan2 near the identity, where iterative IK spends its last steps
-        let s2 = sin * sin;
-        sin * (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0)))
+        asin_small(sin)
     } else {
         libm::atan2(sin, cos)
     };
@@ -66,6 +64,14 @@ pub fn rotation_log(r: &Rotation3<f64>) -> Vector3<f64> {
         k = -k;
     }
     k * theta
+}
+
+/// asin x for 0 ≤ x < 1e-3 by its series x + x³/6 + 3x⁵/40 (the next term, 5x⁷/112, is
+/// below 1e-19 relative): the small angles of the IK residuals without a libm call.
+#[inline]
+pub(crate) fn asin_small(x: f64) -> f64 {
+    let x2 = x * x;
+    x * (1.0 + x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0)))
 }
 
 /// The unit axis k and angle θ ∈ [0, π] of `r` (Craig eq. 2.81–2.82), accurate near θ = 0 and
