@@ -1,12 +1,13 @@
 //! Choosing among closed-form solutions: verification by forward kinematics, the 2π shift
 //! of each revolute joint that fits its limits, and sorting by distance to a reference.
 
-use super::analytic::{Candidates, MAX_JOINTS};
+use super::analytic::{Candidates, MAX_JOINTS, MAX_SOLUTIONS};
 use super::{AnalyticSolutions, IkOptions, Reason};
-use crate::kinematics::forward::serial_tool_pose;
+use crate::kinematics::forward::SerialFrames;
 use crate::model::{Joint, JointKind, Model};
 use crate::spatial::axis_angle::asin_small;
 use crate::spatial::Pose;
+use nalgebra::{Matrix3, Vector3};
 
 /// Circular distance between joint vectors: revolute differences wrapped to [−π, π],
 /// prismatic ones plain; the Euclidean norm of those.
@@ -41,7 +42,8 @@ pub fn fit_into_limits(model: &Model, q: &mut [f64], reference: &[f64]) -> bool 
     let tau = std::f64::consts::TAU;
     for ((v, j), r) in q.iter_mut().zip(model.joints()).zip(reference) {
         let (l, u) = (j.limits.lower, j.limits.upper);
-        if j.kind == JointKind::Revolute && (r - *v).abs() <= std::f64::consts::PI && *v >= l && *v <= u {
+        // one branch for the four tests (`&`, not `&&`): candidates' angles fall anywhere
+        if (j.kind == JointKind::Revolute) & ((r - *v).abs() <= std::f64::consts::PI) & (*v >= l) & (*v <= u) {
             continue; // the usual case: inside, and already the shift nearest the reference
         }
         if j.kind == JointKind::Prismatic {
@@ -81,30 +83,65 @@ pub fn fit_into_limits(model: &Model, q: &mut [f64], reference: &[f64]) -> bool 
     true
 }
 
-/// Whether two joint vectors are the same configuration: every joint within 1e-9 (revolute
-/// joints on the circle); stops at the first joint that differs.
-fn same_solution(model: &Model, a: &[f64], b: &[f64]) -> bool {
-    model.joints().iter().zip(a.iter().zip(b)).all(|(j, (x, y))| joint_difference(j, *x, *y).abs() < 1e-9)
-}
-
 /// x − y for one joint: wrapped to [−π, π] for a revolute joint, plain for a prismatic one.
 fn joint_difference(joint: &Joint, x: f64, y: f64) -> f64 {
     if joint.kind == JointKind::Revolute { super::analytic::wrap(x - y) } else { x - y }
 }
 
-/// Position error ‖p_T − p‖ (m) and orientation error θ (rad, the angle of R_Tᵀ R) of `actual`
-/// against `target`; θ = 0 when `position_only`. θ comes from the chord: ‖R_T − R‖_F² =
-/// 2 tr(I − R_Tᵀ R) = 8 sin²(θ/2), so θ = 2 asin(‖R_T − R‖_F / √8) — no matrix product or
-/// logarithm per candidate. Accurate to rounding for the small errors it verifies; near
-/// θ = π (where asin is ill-conditioned) to about 1e-8 rad.
-fn pose_error(target: &Pose, actual: &Pose, position_only: bool) -> (f64, f64) {
-    let position = (target.translation.vector - actual.translation.vector).norm();
-    if position_only {
-        return (position, 0.0);
+/// The target of the last joint's frame for a tool `target`: the rotation R_T R_tipᵀ and
+/// the tool offset, so that a candidate's last joint frame ʷXₙ is compared without forming
+/// the tool's rotation.
+struct ToolTarget {
+    /// The tool's target position p_T (world, m).
+    position: Vector3<f64>,
+    /// R_T R_tipᵀ: the rotation the last joint frame must have (world).
+    joint_rotation: Matrix3<f64>,
+    /// The tool origin in the last joint frame (m).
+    tip_offset: Vector3<f64>,
+}
+
+impl ToolTarget {
+    fn new(model: &Model, target: &Pose) -> Self {
+        let tip = model.tip_from_joint();
+        ToolTarget { position: target.translation.vector, joint_rotation: target.rotation.matrix() * tip.rotation.matrix().transpose(), tip_offset: tip.translation.vector }
     }
-    let half_sin = ((target.rotation.matrix() - actual.rotation.matrix()).norm() / 8f64.sqrt()).min(1.0);
-    let half = if half_sin < 1e-3 { asin_small(half_sin) } else { libm::asin(half_sin) };
-    (position, 2.0 * half)
+
+    /// Position error ‖p_T − p‖ (m) of the tool and orientation error θ (rad, the angle of
+    /// R_Tᵀ R) for the last joint frame `joint`; θ = 0 when `position_only`. θ comes from the
+    /// chord, ‖R_T − R‖_F² = 2 tr(I − R_Tᵀ R) = 8 sin²(θ/2), so θ = 2 asin(‖R_T − R‖_F / √8),
+    /// which the Frobenius norm lets us take on the last joint's frame: ‖R_T − R_n R_tip‖_F =
+    /// ‖R_T R_tipᵀ − R_n‖_F. No matrix product or logarithm per candidate. Accurate to rounding
+    /// for the small errors it verifies; near θ = π (where asin is ill-conditioned) to about
+    /// 1e-8 rad.
+    fn error(&self, joint: &Pose, position_only: bool) -> (f64, f64) {
+        let r = joint.rotation.matrix();
+        let tool = r * self.tip_offset + joint.translation.vector;
+        let position = (self.position - tool).norm();
+        if position_only {
+            return (position, 0.0);
+        }
+        let half_sin = ((self.joint_rotation - r).norm() / 8f64.sqrt()).min(1.0);
+        let half = if half_sin < 1e-3 { asin_small(half_sin) } else { libm::asin(half_sin) };
+        (position, 2.0 * half)
+    }
+}
+
+/// The first joint in which candidates `a` and `b` differ (n if none): the joint frames
+/// before it are shared. Counted from a bit mask, without a data-dependent exit.
+fn first_difference(a: &[f64], b: &[f64]) -> usize {
+    let mask = a.iter().zip(b).enumerate().fold(0u32, |m, (i, (x, y))| m | (((x != y) as u32) << i));
+    (mask.trailing_zeros() as usize).min(a.len())
+}
+
+/// Whether candidates j and k are the same configuration: every revolute joint's turn and
+/// every prismatic joint's value within about 1e-9 (`prismatic[i]` is 1 for a prismatic
+/// joint, whose turn is the identity, and 0 for a revolute one, whose raw angles ±π are the
+/// same).
+fn same_configuration(cands: &Candidates, j: usize, k: usize, prismatic: &[f64]) -> bool {
+    let (a, b) = (&cands.turns[j], &cands.turns[k]);
+    let (qa, qb) = (&cands.q[j], &cands.q[k]);
+    let gap: f64 = (0..prismatic.len()).map(|i| (a[i].re - b[i].re).powi(2) + (a[i].im - b[i].im).powi(2) + prismatic[i] * (qa[i] - qb[i]).powi(2)).sum();
+    gap < 1e-18
 }
 
 /// Verifies each candidate by FK (within the options' tolerances; the position only when
@@ -116,46 +153,52 @@ pub(crate) fn verify_and_sort(model: &Model, target: &Pose, q0: Option<&[f64]>, 
     if let Some(q0) = q0 {
         reference[..n].copy_from_slice(q0);
     }
-    let mut out = AnalyticSolutions { n, len: 0, q: [[0.0; MAX_JOINTS]; 8], singular: [false; 8], position_error: [0.0; 8], orientation_error: [0.0; 8], reason: Reason::Unreachable };
-    let mut distance = [0.0; 8];
-    let mut world = [Pose::identity(); MAX_JOINTS];
-    let mut verified = 0;
+    let mut prismatic = [0.0; MAX_JOINTS];
+    for (w, j) in prismatic.iter_mut().zip(model.joints()) {
+        *w = (j.kind == JointKind::Prismatic) as u8 as f64;
+    }
+    let goal = ToolTarget::new(model, target);
+    let mut frames = SerialFrames::<MAX_JOINTS>::new(model);
+    // the kept candidates in the order found: index, fitted q, residuals, distance to q0
+    let mut kept = [0usize; MAX_SOLUTIONS];
+    let mut fitted = [[0.0; MAX_JOINTS]; MAX_SOLUTIONS];
+    let mut residuals = [(0.0, 0.0); MAX_SOLUTIONS];
+    let mut distance = [0.0; MAX_SOLUTIONS];
+    let (mut len, mut verified) = (0, 0);
     for k in 0..cands.len {
-        let mut q = cands.q[k];
         // Candidates come in branches sharing their first joints: the frames of the joints
         // before the first one that differs from the previous candidate are still valid.
-        let first = if k == 0 { 0 } else { (0..n).find(|&i| cands.q[k][i] != cands.q[k - 1][i]).unwrap_or(n) };
-        let tool = serial_tool_pose(model, &mut world, &cands.turns[k], &q, first);
-        let (position_error, orientation_error) = pose_error(target, &tool, position_only);
+        let first = if k == 0 { 0 } else { first_difference(&cands.q[k - 1][..n], &cands.q[k][..n]) };
+        let joint = frames.last_joint(model, &cands.turns[k], &cands.q[k], first);
+        let (position_error, orientation_error) = goal.error(&joint, position_only);
         if !(position_error <= opts.tol_position && orientation_error <= opts.tol_orientation) {
             continue;
         }
         verified += 1;
+        let mut q = cands.q[k];
         if !fit_into_limits(model, &mut q[..n], &reference[..n]) {
             continue;
         }
-        if (0..out.len).any(|i| same_solution(model, &out.q[i][..n], &q[..n])) {
+        // a repeated configuration fits to the same q, so its distance is the same
+        let d = circular_distance(model, &q[..n], &reference[..n]);
+        if kept[..len].iter().zip(&distance).any(|(&j, &dj)| (dj - d).abs() < 1e-8 && same_configuration(cands, j, k, &prismatic[..n])) {
             continue;
         }
-        let d = circular_distance(model, &q[..n], &reference[..n]);
-        // insertion sort by distance
-        let mut i = out.len;
-        while i > 0 && distance[i - 1] > d {
-            out.q[i] = out.q[i - 1];
-            out.singular[i] = out.singular[i - 1];
-            out.position_error[i] = out.position_error[i - 1];
-            out.orientation_error[i] = out.orientation_error[i - 1];
-            distance[i] = distance[i - 1];
-            i -= 1;
-        }
-        out.q[i] = q;
-        out.singular[i] = cands.singular[k];
-        out.position_error[i] = position_error;
-        out.orientation_error[i] = orientation_error;
-        distance[i] = d;
-        out.len += 1;
+        kept[len] = k;
+        distance[len] = d;
+        fitted[len] = q;
+        residuals[len] = (position_error, orientation_error);
+        len += 1;
     }
-    out.reason = if out.len > 0 {
+    let mut out = AnalyticSolutions { n, len, q: [[0.0; MAX_JOINTS]; MAX_SOLUTIONS], singular: [false; MAX_SOLUTIONS], position_error: [0.0; MAX_SOLUTIONS], orientation_error: [0.0; MAX_SOLUTIONS], reason: Reason::Unreachable };
+    // sorted by distance (ties in the order found): each solution goes to its rank
+    for a in 0..len {
+        let rank = (0..len).map(|b| ((distance[b] < distance[a]) | ((distance[b] == distance[a]) & (b < a))) as usize).sum::<usize>();
+        out.q[rank] = fitted[a];
+        out.singular[rank] = cands.singular[kept[a]];
+        (out.position_error[rank], out.orientation_error[rank]) = residuals[a];
+    }
+    out.reason = if len > 0 {
         Reason::ClosedForm
     } else if verified > 0 {
         Reason::JointLimits
@@ -168,21 +211,26 @@ pub(crate) fn verify_and_sort(model: &Model, target: &Pose, q0: Option<&[f64]>, 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::zoo;
     use crate::spatial::{axis_angle::rodrigues, transl};
-    use nalgebra::Vector3;
 
-    /// The chord formula gives the rotation angle that produced the error, from 1e-9 rad up
-    /// to near π, and the plain distance between the origins.
+    /// The chord formula on the last joint's frame gives the tool's rotation angle that
+    /// produced the error, from 1e-9 rad up to near π, and the distance between the tool
+    /// origins — with a tool offset and rotation, so the error is not the joint frame's.
     #[test]
-    fn pose_error_is_the_angle_and_the_distance() {
+    fn tool_error_is_the_angle_and_the_distance() {
+        let tool = transl(0.05, -0.02, 0.15) * Pose::from_parts(Default::default(), rodrigues(&Vector3::new(-0.2, 0.7, 0.3).normalize(), 1.1));
+        let model = zoo::puma560().unwrap().with_tool(tool);
         let k = Vector3::new(0.3, -0.4, 0.8).normalize();
         let target = transl(0.2, -0.1, 0.5) * Pose::from_parts(Default::default(), rodrigues(&Vector3::new(1.0, 2.0, 0.5).normalize(), 0.9));
+        let goal = ToolTarget::new(&model, &target);
         for theta in [1e-9, 1e-5, 9e-4, 0.3, 2.0, 3.1] {
-            let actual = target * Pose::from_parts(nalgebra::Translation3::new(0.0, 0.03, -0.04), rodrigues(&k, theta));
-            let (p, o) = pose_error(&target, &actual, false);
+            let actual_tool = target * Pose::from_parts(nalgebra::Translation3::new(0.0, 0.03, -0.04), rodrigues(&k, theta));
+            let joint = actual_tool * model.tip_from_joint().inverse();
+            let (p, o) = goal.error(&joint, false);
             assert!((p - 0.05).abs() < 1e-15, "{p}");
             assert!((o - theta).abs() < 1e-15_f64.max(1e-13 * theta), "θ = {theta}: {o}");
-            assert_eq!(pose_error(&target, &actual, true).1, 0.0);
+            assert_eq!(goal.error(&joint, true).1, 0.0);
         }
     }
 }

@@ -104,23 +104,48 @@ pub(crate) fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[
     data.tool_pose = compose(&data.joint_world[model.tip], &model.tip_from_joint);
 }
 
-/// The tool pose of a serial chain (joint i's parent is joint i − 1, the tip the last joint)
-/// with revolute joint i turned by `turns[i]` (cos qᵢ + i sin qᵢ) and prismatic joint i moved
-/// by `q[i]` (m). The world joint frames `world[first..n]` are recomputed; those before
-/// `first` must already be of the same joint values. Writes no [`Data`]: the closed-form IK
-/// verifies its candidates with it, recomputing only the joints after a shared prefix.
-pub(crate) fn serial_tool_pose(model: &Model, world: &mut [Pose], turns: &[UnitComplex<f64>], q: &[f64], first: usize) -> Pose {
-    let n = model.joints.len();
-    let (world, turns, q) = (&mut world[..n], &turns[..n], &q[..n]);
-    for i in first..n {
-        let joint = &model.joints[i];
-        let local = match joint.kind {
-            JointKind::Revolute => placed_rotation(&joint.placement, (turns[i].im, turns[i].re)),
-            JointKind::Prismatic => placed_translation(&joint.placement, q[i]),
-        };
-        world[i] = if i == 0 { compose(&model.base, &local) } else { compose(&world[i - 1], &local) };
+/// The last joint frame of a serial chain (joint i's parent is joint i − 1, the tip the last
+/// joint, at most `N` joints) for a sequence of joint vectors that share prefixes. It keeps
+/// each joint's frame before the joint's motion, ʷXᵢ₋₁ · placementᵢ; a joint whose
+/// predecessors did not change is then moved by 12 products (Rz) instead of a full compose.
+/// Writes no [`Data`]: the closed-form IK verifies its candidates with it.
+pub(crate) struct SerialFrames<const N: usize> {
+    /// ʷXᵢ₋₁ · placementᵢ: joint i's world frame at qᵢ = 0 given the joints before it.
+    placed: [Pose; N],
+}
+
+impl<const N: usize> SerialFrames<N> {
+    /// The frames of `model` (a serial chain of at most `N` joints), none computed yet beyond
+    /// joint 0's placed frame, which depends on no joint value.
+    pub(crate) fn new(model: &Model) -> Self {
+        let mut frames = SerialFrames { placed: [Pose::identity(); N] };
+        frames.placed[0] = compose(&model.base, &model.joints[0].placement);
+        frames
     }
-    compose(&world[n - 1], &model.tip_from_joint)
+
+    /// The last joint's world frame ʷXₙ with revolute joint i turned by `turns[i]`
+    /// (cos qᵢ + i sin qᵢ) and prismatic joint i moved by `q[i]` (m). Joints `first..n` are
+    /// recomputed (at least the last); those before `first` must hold the same values as in
+    /// the previous call (the first call passes `first = 0`).
+    pub(crate) fn last_joint(&mut self, model: &Model, turns: &[UnitComplex<f64>], q: &[f64], first: usize) -> Pose {
+        // The frames pass through locals: reading back a frame just stored stalls on store
+        // forwarding (the single-pose ik_all took 10 % longer).
+        let n = model.joints.len();
+        let first = first.min(n - 1); // a repeated vector still moves the last joint
+        let mut placed = self.placed[first];
+        let mut moved = Pose::identity();
+        for i in first..n {
+            if i > first {
+                placed = compose(&moved, &model.joints[i].placement);
+                self.placed[i] = placed;
+            }
+            moved = match model.joints[i].kind {
+                JointKind::Revolute => placed_rotation(&placed, (turns[i].im, turns[i].re)),
+                JointKind::Prismatic => placed_translation(&placed, q[i]),
+            };
+        }
+        moved
+    }
 }
 
 /// Every frame at `q`: what [`forward_kinematics`] writes, plus the world pose of each link
@@ -147,4 +172,35 @@ pub fn frame_poses(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
         };
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::zoo;
+
+    /// The incremental frames equal full forward kinematics along a sequence of joint vectors
+    /// that change from joint 0, from a middle joint, from the last one, and not at all — on
+    /// an arm with a prismatic joint (Stanford) and with a base and tool offset.
+    #[test]
+    fn serial_frames_match_forward_kinematics() {
+        let base = crate::spatial::transl(0.1, -0.2, 0.3);
+        let tool = crate::spatial::transl(0.0, 0.05, 0.12);
+        for model in [zoo::stanford().unwrap(), zoo::puma560().unwrap().with_base(base).with_tool(tool)] {
+            let mut data = Data::new(&model);
+            let mut frames = SerialFrames::<6>::new(&model);
+            let mut q = [0.3, -0.5, 0.4, 1.1, -0.7, 0.2];
+            // each step changes joints first.. (6: none, the same vector again)
+            for (step, first) in [0, 0, 3, 5, 6, 2].into_iter().enumerate() {
+                for v in &mut q[first.min(6)..] {
+                    *v += 0.1 * (step + 1) as f64;
+                }
+                let turns: Vec<UnitComplex<f64>> = model.joints().iter().zip(&q).map(|(j, &v)| if j.kind == JointKind::Revolute { UnitComplex::new(v) } else { UnitComplex::identity() }).collect();
+                let last = frames.last_joint(&model, &turns, &q, first);
+                forward_kinematics(&model, &mut data, &q).unwrap();
+                let e = (last.to_homogeneous() - data.joint_world[5].to_homogeneous()).norm();
+                assert!(e < 1e-14, "{} step {step}: {e}", model.name());
+            }
+        }
+    }
 }

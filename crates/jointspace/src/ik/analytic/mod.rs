@@ -31,11 +31,11 @@ pub(crate) fn turn(c: f64, s: f64) -> Turn {
     UnitComplex::from_cos_sin_unchecked(c, s)
 }
 
-/// The angle of `z` in (−π, π]: atan2(sin, cos) by the `libm` crate (musl's, < 1 ulp), which
-/// inlines; through the platform's libm call ik_all took 4–5 % longer.
+/// The angle of `z` in (−π, π]: atan2(sin, cos) without data-dependent branches
+/// ([`crate::spatial::angle::atan2`]), since the candidates' angles point anywhere.
 #[inline]
 pub(crate) fn angle(z: &Turn) -> f64 {
-    libm::atan2(z.im, z.re)
+    crate::spatial::angle::atan2(z.im, z.re)
 }
 
 /// `z` for sign +1, its conjugate (the angle −θ) for sign −1.
@@ -141,17 +141,12 @@ pub(crate) fn perpendicular(k: &Vector3<f64>) -> Vector3<f64> {
     k.cross(&a).normalize()
 }
 
-/// θ wrapped to (−π, π]; one comparison for angles already there or one turn away.
+/// θ wrapped to (−π, π]. Angles within a turn of that range (joint differences) are moved by
+/// selects, not branches; others take the remainder.
 #[inline]
 pub(crate) fn wrap(theta: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
-    let t = if theta > PI {
-        theta - TAU
-    } else if theta <= -PI {
-        theta + TAU
-    } else {
-        theta
-    };
+    let t = theta + TAU * (((theta <= -PI) as i8 - (theta > PI) as i8) as f64);
     if t > -PI && t <= PI {
         return t;
     }
