@@ -18,7 +18,10 @@ table); the UR5 and the Panda are RTB's DH models (ours built from their tables)
 
 Analytic: every solution of a pose on the Puma 560 and the UR5 (their DH tables with ±180°
 limits so every branch counts), ours vs EAIK vs ik-geo; a solution counts once (modulo 2π) if
-its FK is within 1e-6; "all found" = the solver found as many as all solvers together.
+its FK is within 1e-6; "all found" = the solver found as many as all solvers together. Each
+solver runs alone over all poses (after 20 warm-up calls): median and mean of the timed calls,
+and "loop", the best of 5 untimed passes over the poses divided by their number (no timer
+around each call).
 
 Batched: ``robot.ik(Ts, q0s)`` on 10,000 targets in one call (methods auto and dls, random
 starts), in a subprocess per thread count (RAYON_NUM_THREADS is read once): wall and process
@@ -182,20 +185,30 @@ def analytic_rows(name: str, n_targets: int) -> list[dict]:
             solvers.append((label, make()))
         except ImportError as e:
             print(f"  skipped {label}: {e}")
-    found = {label: [] for label, _ in solvers}
-    times = {label: [] for label, _ in solvers}
-    for T in Ts:
-        for label, (prep, solve) in solvers:
-            target = prep(T)
+    found, per_call, loop = {}, {}, {}
+    for label, (prep, solve) in solvers:
+        prepped = [prep(T) for T in Ts]
+        for target in prepped[:20]:  # warm-up
+            solve(target)
+        results, times = [], []
+        for target in prepped:
             t0 = time.perf_counter()
             qs = solve(target)
-            times[label].append((time.perf_counter() - t0) * 1e6)
-            found[label].append(distinct_solutions(free, qs, T))
+            times.append((time.perf_counter() - t0) * 1e6)
+            results.append(qs)
+        best = float("inf")
+        for _ in range(5):
+            t0 = time.perf_counter()
+            for target in prepped:
+                solve(target)
+            best = min(best, (time.perf_counter() - t0) * 1e6 / len(prepped))
+        found[label] = [distinct_solutions(free, qs, T) for qs, T in zip(results, Ts)]
+        per_call[label], loop[label] = times, best
     union = [len(distinct_solutions(free, [q for label in found for q in found[label][i]], T)) for i, T in enumerate(Ts)]
     rows = []
     for label in found:
         counts = np.array([len(s) for s in found[label]])
-        rows.append(dict(robot=name, label=label, median=statistics.median(times[label]), mean=float(np.mean(times[label])), all_found=100 * np.mean(counts == union), solutions=counts.mean()))
+        rows.append(dict(robot=name, label=label, median=statistics.median(per_call[label]), mean=float(np.mean(per_call[label])), loop=loop[label], all_found=100 * np.mean(counts == union), solutions=counts.mean()))
     return rows
 
 
@@ -254,10 +267,10 @@ def main() -> None:
         print()
     if not args.batched_only:
         print("analytic IK, every solution of one pose (joint limits ±180° so all branches count)")
-        print(f"{'robot':<8} {'solver':<20} {'median µs':>10} {'mean µs':>10} {'all found %':>12} {'mean #':>7}")
+        print(f"{'robot':<8} {'solver':<20} {'median µs':>10} {'mean µs':>10} {'loop µs':>8} {'all found %':>12} {'mean #':>7}")
         for name in [r for r in robots if r in ("puma560", "ur5")]:
             for r in analytic_rows(name, min(args.targets, 1000)):
-                print(f"{r['robot']:<8} {r['label']:<20} {r['median']:>10.2f} {r['mean']:>10.2f} {r['all_found']:>12.1f} {r['solutions']:>7.2f}", flush=True)
+                print(f"{r['robot']:<8} {r['label']:<20} {r['median']:>10.2f} {r['mean']:>10.2f} {r['loop']:>8.2f} {r['all_found']:>12.1f} {r['solutions']:>7.2f}", flush=True)
         print()
     threads = [int(k) for k in args.threads.split(",") if k.strip()]
     if threads and not args.analytic_only:
