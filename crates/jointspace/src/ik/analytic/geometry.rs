@@ -61,6 +61,9 @@ pub enum Family {
         w: Vector3<f64>,
         /// How the first three joints place it.
         shoulder: Shoulder,
+        /// Axes 4 and 6 parallel at q = 0 and axis 5 perpendicular to them (the usual
+        /// industrial wrist): the second wrist solution is the flip (q₄ + π, −q₅, q₆ + π).
+        flip: bool,
     },
     /// Six revolute joints with axes 2, 3, 4 parallel and axes 5, 6 meeting at `b` (UR3/5/10):
     /// ≤ 8 solutions.
@@ -178,7 +181,8 @@ impl Geometry {
                         _ if self.revolute(0..3) && self.parallel(1, 2) && !self.parallel(0, 1) => Shoulder::Parallel23,
                         _ => return Err("spherical wrist, but axes 1-2 do not meet and axes 2-3 are not parallel (a general 3R shoulder): no closed form here, use a numeric method".into()),
                     };
-                    return Ok(Family::SphericalWrist { w, shoulder });
+                    let flip = self.parallel(3, 5) && self.h[3].dot(&self.h[4]).abs() < GEOMETRY_TOL;
+                    return Ok(Family::SphericalWrist { w, shoulder, flip });
                 }
             }
         }

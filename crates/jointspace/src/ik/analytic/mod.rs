@@ -102,7 +102,7 @@ pub fn candidates(g: &Geometry, family: &Family, target: &Pose, out: &mut Candid
     match family {
         Family::Planar2R => planar::solve_2r(g, target, out),
         Family::Planar3R => planar::solve_3r(g, target, out),
-        Family::SphericalWrist { w, shoulder } => pieper::solve(g, w, shoulder, target, out),
+        Family::SphericalWrist { w, shoulder, flip } => pieper::solve(g, w, shoulder, *flip, target, out),
         Family::ThreeParallel { b } => parallel::solve(g, b, target, out),
     }
 }

@@ -6,10 +6,12 @@
 //! Solved by subproblems after IK-Geo (Elias & Wen 2022): up to 4 shoulder solutions, each
 //! with 2 wrist solutions.
 
+use std::f64::consts::PI;
+
 use nalgebra::{Rotation3, Vector3};
 
 use super::subproblems::{line_sphere, sp1, sp2, sp3, sp4};
-use super::{rot, rotate, Candidates, Geometry, Shoulder, Turn, MAX_JOINTS};
+use super::{rot, rotate, turn, wrap, Candidates, Geometry, Shoulder, Turn, MAX_JOINTS};
 use crate::model::JointKind;
 use crate::spatial::Pose;
 
@@ -21,8 +23,11 @@ struct ShoulderSolution {
     singular: bool,
 }
 
-/// Every candidate for `target` of a spherical-wrist arm with wrist centre `w` (at q = 0).
-pub(crate) fn solve(g: &Geometry, w: &Vector3<f64>, shoulder: &Shoulder, target: &Pose, out: &mut Candidates) {
+/// Every candidate for `target` of a spherical-wrist arm with wrist centre `w` (at q = 0);
+/// `flip`: the wrist's second solution is the flip of its first (see [`Family`]).
+///
+/// [`Family`]: super::Family
+pub(crate) fn solve(g: &Geometry, w: &Vector3<f64>, shoulder: &Shoulder, flip: bool, target: &Pose, out: &mut Candidates) {
     let r06 = target.rotation * g.tool.rotation.inverse(); // R₁⋯R₆ = R_T R_Mᵀ
     let w_t = target.translation.vector - r06 * (g.tool.translation.vector - w); // wrist centre at the target
     let mut sol = ShoulderSolution { q: [0.0; MAX_JOINTS], turns: [Turn::identity(); MAX_JOINTS], r03: Rotation3::identity(), singular: false };
@@ -70,7 +75,7 @@ pub(crate) fn solve(g: &Geometry, w: &Vector3<f64>, shoulder: &Shoulder, target:
                         sol.r03 *= rot(&g.h[2], &z3);
                     }
                     sol.singular = t1.degenerate || count == 1;
-                    wrist(g, &r06, &sol, out);
+                    wrist(g, &r06, &sol, flip, out);
                 }
             }
         }
@@ -100,21 +105,34 @@ pub(crate) fn solve(g: &Geometry, w: &Vector3<f64>, shoulder: &Shoulder, target:
                     sol.turns[..3].copy_from_slice(&[*z1, t2.z[0], *z3]);
                     sol.r03 = r1 * rot(&g.h[1], &t2.z[0]) * rot(&g.h[2], z3);
                     sol.singular = t1.degenerate || t1.len == 1 || t3.len == 1 || t2.degenerate;
-                    wrist(g, &r06, &sol, out);
+                    wrist(g, &r06, &sol, flip, out);
                 }
             }
         }
     }
 }
 
-/// Joints 4–6 from R₄R₅R₆ = A = (R₁R₂R₃)ᵀ R₁⋯R₆, pushing each candidate.
-fn wrist(g: &Geometry, r06: &Rotation3<f64>, shoulder: &ShoulderSolution, out: &mut Candidates) {
+/// Joints 4–6 from R₄R₅R₆ = A = (R₁R₂R₃)ᵀ R₁⋯R₆, pushing each candidate. With `flip` the
+/// second solution is the first one flipped: rot(h₄, π) rot(h₅, −q₅) rot(h₄, π) = rot(h₅, q₅)
+/// for h₅ ⊥ h₄ ∥ h₆, so (q₄ + π, −q₅, q₆ + π) gives the same A, with no subproblem or atan2.
+fn wrist(g: &Geometry, r06: &Rotation3<f64>, shoulder: &ShoulderSolution, flip: bool, out: &mut Candidates) {
     let a = shoulder.r03.inverse() * r06;
     let (h4, h5, h6) = (g.h[3], g.h[4], g.h[5]);
     // rot(h₅, q₅) h₆ = rot(h₄, q₄)ᵀ A h₆: subproblem 2
     let (t5, t4) = sp2(&h6, &(a * h6), &h5, &(-h4));
     let (mut q, mut turns) = (shoulder.q, shoulder.turns);
+    let singular = shoulder.singular || t4.degenerate || t5.len == 1;
     for k in 0..t5.len {
+        if k == 1 && flip {
+            turns[3] = turn(-turns[3].re, -turns[3].im);
+            turns[4] = turns[4].conjugate();
+            turns[5] = turn(-turns[5].re, -turns[5].im);
+            q[3] = wrap(q[3] + PI);
+            q[4] = wrap(-q[4]);
+            q[5] = wrap(q[5] + PI);
+            out.push(&q, &turns, singular);
+            break;
+        }
         turns[3] = t4.z[k];
         turns[4] = t5.z[k];
         // R₅ keeps h₅, so A R₆ᵀ h₅ = R₄ h₅: rot(h₆, −q₆) h₅ = Aᵀ R₄ h₅ (subproblem 1)
@@ -123,6 +141,41 @@ fn wrist(g: &Geometry, r06: &Rotation3<f64>, shoulder: &ShoulderSolution, out: &
         for i in 3..6 {
             q[i] = super::angle(&turns[i]);
         }
-        out.push(&q, &turns, shoulder.singular || t4.degenerate || t5.len == 1);
+        out.push(&q, &turns, singular);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::forward_kinematics;
+    use crate::model::zoo;
+    use crate::Data;
+
+    /// On arms whose wrist flips, the flipped second wrist solution is the one subproblems 2
+    /// and 1 find: the same candidates (turns to 1e-12) with and without the shortcut.
+    #[test]
+    fn wrist_flip_equals_the_subproblem_solution() {
+        for model in [zoo::puma560().unwrap(), zoo::irb140().unwrap(), zoo::kr5().unwrap(), zoo::stanford().unwrap(), zoo::puma560_modified().unwrap()] {
+            let g = Geometry::of(&model).unwrap();
+            let super::super::Family::SphericalWrist { w, shoulder, flip } = g.family().unwrap() else { panic!("{}: not a spherical wrist", model.name()) };
+            assert!(flip, "{}", model.name());
+            let mut data = Data::new(&model);
+            for k in 0..50 {
+                let q: Vec<f64> = (0..6).map(|i| ((k * 7 + i * 3) as f64 * 0.731).sin() * 2.5).collect();
+                let q: Vec<f64> = q.iter().zip(model.joints()).map(|(v, j)| if j.kind == JointKind::Prismatic { 0.3 + 0.1 * v } else { *v }).collect();
+                forward_kinematics(&model, &mut data, &q).unwrap();
+                let (mut with, mut without) = (Candidates::default(), Candidates::default());
+                solve(&g, &w, &shoulder, true, &data.tool_pose, &mut with);
+                solve(&g, &w, &shoulder, false, &data.tool_pose, &mut without);
+                assert_eq!(with.len, without.len, "{}", model.name());
+                for c in 0..with.len {
+                    for i in 0..6 {
+                        assert!((with.turns[c][i].re - without.turns[c][i].re).abs() < 1e-12 && (with.turns[c][i].im - without.turns[c][i].im).abs() < 1e-12, "{} pose {k} candidate {c} joint {i}", model.name());
+                        assert!(wrap(with.q[c][i] - without.q[c][i]).abs() < 1e-12, "{} pose {k} candidate {c} joint {i}", model.name());
+                    }
+                }
+            }
+        }
     }
 }
