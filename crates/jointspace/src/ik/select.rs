@@ -153,9 +153,11 @@ pub(crate) fn verify_and_sort(model: &Model, target: &Pose, q0: Option<&[f64]>, 
     if let Some(q0) = q0 {
         reference[..n].copy_from_slice(q0);
     }
-    let mut prismatic = [0.0; MAX_JOINTS];
-    for (w, j) in prismatic.iter_mut().zip(model.joints()) {
-        *w = (j.kind == JointKind::Prismatic) as u8 as f64;
+    // the joints' kinds and limits in arrays of their own, for the per-candidate tests
+    let (mut prismatic, mut lower, mut upper) = ([0.0; MAX_JOINTS], [0.0; MAX_JOINTS], [0.0; MAX_JOINTS]);
+    for (i, j) in model.joints().iter().enumerate() {
+        prismatic[i] = (j.kind == JointKind::Prismatic) as u8 as f64;
+        (lower[i], upper[i]) = (j.limits.lower, j.limits.upper);
     }
     let goal = ToolTarget::new(model, target);
     let mut frames = SerialFrames::<MAX_JOINTS>::new(model);
@@ -176,7 +178,9 @@ pub(crate) fn verify_and_sort(model: &Model, target: &Pose, q0: Option<&[f64]>, 
         }
         verified += 1;
         let mut q = cands.q[k];
-        if !fit_into_limits(model, &mut q[..n], &reference[..n]) {
+        // inside the limits, revolute values the shift nearest q0: what fit_into_limits keeps
+        let as_is = (0..n).fold(true, |ok, i| ok & (q[i] >= lower[i]) & (q[i] <= upper[i]) & ((reference[i] - q[i]).abs() * (1.0 - prismatic[i]) <= std::f64::consts::PI));
+        if !as_is && !fit_into_limits(model, &mut q[..n], &reference[..n]) {
             continue;
         }
         // a repeated configuration fits to the same q, so its distance is the same
