@@ -35,8 +35,8 @@ const REDUCE: [[f64; 4]; 3] = [[1.0, 0.0, 0.0, 1.0], [2.0, -1.0, 1.0, 2.0], [1.0
 /// beyond double precision.
 const UNFOLD: [[f64; 3]; 4] = [[0.0, 0.0, 1.0], [FRAC_PI_2, 6.123233995736766e-17, -1.0], [PI, 1.2246467991473532e-16, -1.0], [FRAC_PI_2, 6.123233995736766e-17, 1.0]];
 
-/// The angle of the point (x, y) in [−π, π], rad, for finite x and y: atan2(y, x) with the
-/// signs of zero as C's (atan2(±0, −0) = ±π). Within 2 ulp of musl's atan2, which is within
+/// The angle of the point (x, y) in [−π, π], rad, for finite x and y (NaN if either is NaN):
+/// atan2(y, x) with the signs of zero as C's (atan2(±0, −0) = ±π). Within 2 ulp of musl's atan2, which is within
 /// 1 ulp of the exact value.
 ///
 /// ```
@@ -49,7 +49,7 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
     // the octant: t = num/den in [0, 1]
     let swap = ay > ax;
-    let (num, den) = (ax.min(ay), ax.max(ay));
+    let (num, den) = if swap { (ax, ay) } else { (ay, ax) }; // a select, and a NaN stays NaN
     // the interval of t: [0, 7/16], (7/16, 11/16], (11/16, 1]
     let i = (num > 0.4375 * den) as usize + (num > 0.6875 * den) as usize;
     let [a, b, c, d] = REDUCE[i];
@@ -104,11 +104,12 @@ mod tests {
         assert!(worst <= 2, "{worst} ulp");
     }
 
-    /// The axes and the signed zeros give C's values.
+    /// The axes and the signed zeros give C's values; NaN gives NaN.
     #[test]
     fn axes_and_zeros_are_exact() {
         for (y, x) in [(0.0, 1.0), (-0.0, 1.0), (0.0, -1.0), (-0.0, -1.0), (1.0, 0.0), (-1.0, 0.0), (1.0, -0.0), (0.0, 0.0), (-0.0, 0.0), (0.0, -0.0), (-0.0, -0.0), (2.0, 2.0), (-3.0, -3.0)] {
             assert_eq!(atan2(y, x).to_bits(), libm::atan2(y, x).to_bits(), "atan2({y}, {x})");
         }
+        assert!(atan2(f64::NAN, 1.0).is_nan() && atan2(1.0, f64::NAN).is_nan());
     }
 }
