@@ -80,8 +80,8 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 
 /// [`forward_kinematics`] for a `q` already checked by the caller.
 pub(crate) fn forward_kinematics_unchecked(model: &Model, data: &mut Data, q: &[f64]) {
-    // sin and cos first, in a loop of their own: the libm crate's sincos (musl's, < 1 ulp)
-    // inlines, and FK is 11–13 % faster than through the platform's libm call.
+    // sin and cos first, in a loop of their own, by the libm crate's sincos (musl's, < 1 ulp):
+    // FK is 11–13 % faster than through the platform's libm.
     for ((sc, joint), &qi) in data.sin_cos.iter_mut().zip(&model.joints).zip(q) {
         if joint.kind == JointKind::Revolute {
             *sc = libm::sincos(qi);
