@@ -14,13 +14,11 @@ const LAMBDA_MIN: f64 = 1e-12;
 /// Relative λ past which no step descends: a stationary point, restart.
 const LAMBDA_MAX: f64 = 1e6;
 
-/// The mean diagonal of J W Jᵀ over the task rows (m² or 1), the unit of λ.
+/// The mean diagonal of J W Jᵀ over the task rows (m² or 1), the unit of λ: the trace of
+/// the Gram matrix, whose rows outside the task are zero.
 fn scale(ctx: &Ctx) -> f64 {
-    let mut s = 0.0;
-    for (i, v) in ctx.data.jacobian.as_slice().iter().enumerate() {
-        s += ctx.w[i % 6] * v * v;
-    }
-    (s / ctx.m as f64).max(f64::MIN_POSITIVE)
+    let trace: f64 = (0..6).map(|r| ctx.gram[r][r]).sum();
+    (trace / ctx.m as f64).max(f64::MIN_POSITIVE)
 }
 
 /// One accepted LM step from `ctx.b.q`, or `Stalled` when λ runs past its ceiling.

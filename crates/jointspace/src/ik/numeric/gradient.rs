@@ -4,7 +4,7 @@
 //! until the Armijo condition g(q + αd) ≤ g(q) − 10⁻⁴ α‖d‖² holds, so every accepted step
 //! descends. Linear convergence: slow, but no trouble at singularities.
 
-use super::{Ctx, Residual, Step};
+use super::{limits, Ctx, Residual, Step};
 
 /// One gradient step with a backtracking line search from `ctx.b.q`.
 pub(crate) fn step(ctx: &mut Ctx, r: &Residual) -> Step {
@@ -35,6 +35,7 @@ pub(crate) fn step(ctx: &mut Ctx, r: &Residual) -> Step {
         for i in 0..n {
             ctx.b.trial[i] = ctx.b.q[i] + alpha * ctx.b.dq[i];
         }
+        limits::project_into_limits(ctx.model, ctx.b.trial.as_mut_slice());
         let trial = ctx.evaluate_trial();
         if trial.cost <= r.cost - 1e-4 * alpha * dd && trial.cost < r.cost {
             if ctx.trial_distance() < 1e-15 {

@@ -100,10 +100,9 @@ pub(crate) enum Step {
 }
 
 impl Ctx<'_> {
-    /// FK at `b.trial` projected into the limits (a no-op after [`bounded_step`]), and its
-    /// residual.
+    /// FK at `b.trial`, which must be inside the limits ([`bounded_step`] puts it there; the
+    /// gradient step projects it), and its residual.
     pub fn evaluate_trial(&mut self) -> Residual {
-        limits::project_into_limits(self.model, self.b.trial.as_mut_slice());
         forward_kinematics_unchecked(self.model, self.data, self.b.trial.as_slice());
         residual(self.target, &self.data.tool_pose, &self.w)
     }
