@@ -189,7 +189,7 @@ impl Ctx<'_> {
 
     /// ‖trial − q‖ (after the projection into the limits).
     pub fn trial_distance(&self) -> f64 {
-        self.b.trial.iter().zip(self.b.q.iter()).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt()
+        self.b.trial.as_slice().iter().zip(self.b.q.as_slice()).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt()
     }
 
     /// Accepts `b.trial` as the new q.

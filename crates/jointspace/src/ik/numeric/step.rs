@@ -83,19 +83,24 @@ fn dot6(c: &[f64], y: &[f64; 6]) -> f64 {
 
 /// G = J Jᵀ (6×6), the Gram matrix every step of one linearisation starts from.
 pub(crate) fn gram(j: &Matrix6xX<f64>) -> Mat6 {
-    // rows padded to 8 so that the accumulation vectorises and stays in registers
-    let mut acc = [[0.0f64; 8]; 6];
+    // the upper triangle only (21 sums, which stay in registers), mirrored at the end
+    let mut acc = [0.0f64; 21];
     for col in j.as_slice().chunks_exact(6) {
-        let c = [col[0], col[1], col[2], col[3], col[4], col[5], 0.0, 0.0];
+        let mut t = 0;
         for r in 0..6 {
-            for s in 0..8 {
-                acc[r][s] += c[r] * c[s];
+            for s in r..6 {
+                acc[t] += col[r] * col[s];
+                t += 1;
             }
         }
     }
     let mut g: Mat6 = [[0.0; 6]; 6];
+    let mut t = 0;
     for r in 0..6 {
-        g[r].copy_from_slice(&acc[r][..6]);
+        for s in r..6 {
+            (g[r][s], g[s][r]) = (acc[t], acc[t]);
+            t += 1;
+        }
     }
     g
 }
