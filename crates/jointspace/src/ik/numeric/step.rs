@@ -94,15 +94,13 @@ pub(crate) fn gram(j: &Matrix6xX<f64>) -> Mat6 {
             }
         }
     }
-    let mut g: Mat6 = [[0.0; 6]; 6];
-    let mut t = 0;
-    for r in 0..6 {
-        for s in r..6 {
-            (g[r][s], g[s][r]) = (acc[t], acc[t]);
-            t += 1;
-        }
-    }
-    g
+    // row r of the triangle starts at entry r(13 − r)/2
+    std::array::from_fn(|r| {
+        std::array::from_fn(|s| {
+            let (a, b) = (r.min(s), r.max(s));
+            acc[a * (13 - a) / 2 + b - a]
+        })
+    })
 }
 
 /// Solves the damped normal equations for the step dq into `dq`, over the joints whose column
