@@ -27,6 +27,14 @@ pub fn circular_distance(model: &Model, a: &[f64], b: &[f64]) -> f64 {
         .sqrt()
 }
 
+/// Whether [`fit_into_limits`] leaves the value `v` of a joint unchanged: inside [lower, upper]
+/// and, for a revolute joint, already the 2π shift nearest the reference `r`. One branch for
+/// the tests (`&`, not `&&`): candidates' angles fall anywhere.
+#[inline]
+fn kept_as_is(v: f64, r: f64, lower: f64, upper: f64, revolute: bool) -> bool {
+    (v >= lower) & (v <= upper) & (!revolute | ((r - v).abs() <= std::f64::consts::PI))
+}
+
 /// Moves each revolute value of `q` by the multiple of 2π that lies inside its limits and is
 /// nearest `reference`; false if some joint has no value inside its limits.
 ///
@@ -42,9 +50,8 @@ pub fn fit_into_limits(model: &Model, q: &mut [f64], reference: &[f64]) -> bool 
     let tau = std::f64::consts::TAU;
     for ((v, j), r) in q.iter_mut().zip(model.joints()).zip(reference) {
         let (l, u) = (j.limits.lower, j.limits.upper);
-        // one branch for the four tests (`&`, not `&&`): candidates' angles fall anywhere
-        if (j.kind == JointKind::Revolute) & ((r - *v).abs() <= std::f64::consts::PI) & (*v >= l) & (*v <= u) {
-            continue; // the usual case: inside, and already the shift nearest the reference
+        if kept_as_is(*v, *r, l, u, j.kind == JointKind::Revolute) {
+            continue; // the usual case
         }
         if j.kind == JointKind::Prismatic {
             if !j.limits.contains(*v, TOL) {
@@ -178,8 +185,8 @@ pub(crate) fn verify_and_sort(model: &Model, target: &Pose, q0: Option<&[f64]>, 
         }
         verified += 1;
         let mut q = cands.q[k];
-        // inside the limits, revolute values the shift nearest q0: what fit_into_limits keeps
-        let as_is = (0..n).fold(true, |ok, i| ok & (q[i] >= lower[i]) & (q[i] <= upper[i]) & ((reference[i] - q[i]).abs() * (1.0 - prismatic[i]) <= std::f64::consts::PI));
+        // the common case tested on the local arrays before fit_into_limits
+        let as_is = (0..n).fold(true, |ok, i| ok & kept_as_is(q[i], reference[i], lower[i], upper[i], prismatic[i] == 0.0));
         if !as_is && !fit_into_limits(model, &mut q[..n], &reference[..n]) {
             continue;
         }

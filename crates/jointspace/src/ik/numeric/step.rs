@@ -227,3 +227,21 @@ pub(crate) fn bounded_step(ctx: &mut Ctx, e: &Vector6<f64>, lambda: f64, use_z: 
     }
     true
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The Gram matrix from its upper triangle equals nalgebra's J Jᵀ, entry by entry.
+    #[test]
+    fn gram_is_j_j_transpose() {
+        let j = Matrix6xX::from_fn(7, |r, c| ((r * 7 + c * 3) as f64 * 0.37).sin() + 0.1 * c as f64);
+        let reference = &j * j.transpose();
+        let g = gram(&j);
+        for r in 0..6 {
+            for s in 0..6 {
+                assert!((g[r][s] - reference[(r, s)]).abs() < 1e-14, "({r}, {s}): {} vs {}", g[r][s], reference[(r, s)]);
+            }
+        }
+    }
+}
