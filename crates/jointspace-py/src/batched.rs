@@ -373,6 +373,48 @@ where
     map_batch(slf, args, tail, &f)
 }
 
+/// [`map_rows`] for a call with several results: `f` writes one packed row (the results'
+/// items one after another), returned as one array per result, of shape `(...,) + tails[i]`.
+/// The rows are copied into the result arrays in Rust, so no Python code runs to split them.
+pub fn map_rows_split<'py, F>(
+    slf: &Bound<'py, PyModel>,
+    args: &[Arg<'_, 'py>],
+    tails: &[&[usize]],
+    f: F,
+) -> PyResult<Vec<Bound<'py, PyArrayDyn<f64>>>>
+where
+    F: Fn(&Model, &mut Workspace, &[&[f64]], &mut [f64]) -> jointspace::Result<()> + Sync,
+{
+    let py = slf.py();
+    let lens: Vec<usize> = tails.iter().map(|t| t.iter().product()).collect();
+    let width: usize = lens.iter().sum();
+    let (batch, packed_array, packed_row);
+    let packed: &[f64] = if let Some(rows) = single_item(args) {
+        let mut row = vec![0.0; width];
+        let mut this = slf.borrow_mut();
+        let PyModel { model, work, .. } = &mut *this;
+        f(model, work, &rows[..args.len()], &mut row).py()?;
+        batch = Vec::new();
+        packed_row = row;
+        &packed_row
+    } else {
+        packed_array = map_batch(slf, args, &[width], &f)?;
+        let shape = packed_array.shape();
+        batch = shape[..shape.len() - 1].to_vec();
+        slice_mut(&packed_array)
+    };
+    let parts: Vec<_> = tails.iter().map(|tail| new_array(py, &batch, tail)).collect();
+    let mut start = 0;
+    for (part, &len) in parts.iter().zip(&lens) {
+        let out = slice_mut(part);
+        for (o, row) in out.chunks_exact_mut(len).zip(packed.chunks_exact(width)) {
+            o.copy_from_slice(&row[start..start + len]);
+        }
+        start += len;
+    }
+    Ok(parts)
+}
+
 /// The batch part of [`map_rows`], kept out of line so that the single-item path stays small.
 #[inline(never)]
 fn map_batch<'py, F>(

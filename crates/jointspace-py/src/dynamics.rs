@@ -3,11 +3,10 @@
 
 use jointspace::dynamics::{self, DynamicsOptions, ForwardMethod};
 use nalgebra::{DMatrix, Vector3, Vector6};
-use numpy::{PyArrayDyn, PyUntypedArrayMethods};
+use numpy::PyArrayDyn;
 use pyo3::prelude::*;
-use pyo3::types::{PyEllipsis, PySlice, PyTuple};
 
-use crate::batched::map_rows;
+use crate::batched::{map_rows, map_rows_split};
 use crate::convert::IntoPy;
 use crate::kinematics::scalar_if_0d;
 use crate::model::PyModel;
@@ -22,30 +21,14 @@ fn write_matrix(m: &DMatrix<f64>, out: &mut [f64]) {
     }
 }
 
-/// The rows of `packed`, shape `(..., Σ lenᵢ)`, as views of shapes `(...,) + tails[i]` (no copy):
-/// one array per result of a call that returns several.
-fn split_rows<'py>(
-    packed: Bound<'py, PyArrayDyn<f64>>,
-    tails: &[&[usize]],
-) -> PyResult<Vec<Bound<'py, PyAny>>> {
-    let py = packed.py();
-    let shape = packed.shape();
-    let batch = &shape[..shape.len() - 1];
-    let mut start = 0;
-    let mut parts = Vec::with_capacity(tails.len());
-    for tail in tails {
-        let len: usize = tail.iter().product();
-        let columns = PySlice::new(py, start as isize, (start + len) as isize, 1);
-        let view = packed.get_item((PyEllipsis::get(py), columns))?;
-        if tail.len() == 1 {
-            parts.push(view); // already (...,) + tail
-        } else {
-            let part_shape: Vec<usize> = batch.iter().chain(tail.iter()).copied().collect();
-            parts.push(view.call_method1("reshape", (PyTuple::new(py, part_shape)?,))?);
-        }
-        start += len;
-    }
-    Ok(parts)
+/// A float64 array returned to Python.
+type Array<'py> = Bound<'py, PyArrayDyn<f64>>;
+
+/// The K results of a call with several, as a fixed-size array.
+fn results<'py, const K: usize>(parts: Vec<Array<'py>>) -> PyResult<[Array<'py>; K]> {
+    parts
+        .try_into()
+        .map_err(|_| pyo3::exceptions::PyRuntimeError::new_err(format!("{K} results expected")))
 }
 
 fn options(
@@ -196,19 +179,14 @@ impl PyModel {
 
     /// The course's (M, B, C, G) at q: shapes (n, n), (n, n(n−1)/2), (n, n), (n,), each with the
     /// leading batch shape of q.
-    #[allow(clippy::type_complexity)]
     fn _mbcg<'py>(
         slf: &Bound<'py, Self>,
         q: &Bound<'py, PyAny>,
-    ) -> PyResult<(
-        Bound<'py, PyAny>,
-        Bound<'py, PyAny>,
-        Bound<'py, PyAny>,
-        Bound<'py, PyAny>,
-    )> {
+    ) -> PyResult<(Array<'py>, Array<'py>, Array<'py>, Array<'py>)> {
         let n = slf.borrow().model.dof();
         let p = n * (n - 1) / 2;
-        let packed = map_rows(slf, &[(q, "q", n)], &[2 * n * n + n * p + n], |m, w, x, out| {
+        let tails: [&[usize]; 4] = [&[n, n], &[n, p], &[n, n], &[n]];
+        let parts = map_rows_split(slf, &[(q, "q", n)], &tails, |m, w, x, out| {
             let terms = dynamics::mbcg(m, &mut w.dynamics, x[0])?;
             let (mm, rest) = out.split_at_mut(n * n);
             let (b, rest) = rest.split_at_mut(n * p);
@@ -219,9 +197,7 @@ impl PyModel {
             g.copy_from_slice(terms.g.as_slice());
             Ok(())
         })?;
-        let [m, b, c, g]: [Bound<'py, PyAny>; 4] = split_rows(packed, &[&[n, n], &[n, p], &[n, n], &[n]])?
-            .try_into()
-            .map_err(|_| pyo3::exceptions::PyRuntimeError::new_err("mbcg: four results expected"))?;
+        let [m, b, c, g] = results(parts)?;
         Ok((m, b, c, g))
     }
 
@@ -334,10 +310,11 @@ impl PyModel {
         qd: &Bound<'py, PyAny>,
         gravity: Option<[f64; 3]>,
         armature: bool,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    ) -> PyResult<(Array<'py>, Array<'py>, Array<'py>)> {
         let n = slf.borrow().model.dof();
         let opts = options(gravity, None, false, armature);
-        let packed = map_rows(slf, &[(q, "q", n), (qd, "qd", n)], &[48], |m, w, x, out| {
+        let tails: [&[usize]; 3] = [&[6, 6], &[6], &[6]];
+        let parts = map_rows_split(slf, &[(q, "q", n), (qd, "qd", n)], &tails, |m, w, x, out| {
             let cd = dynamics::cartesian_dynamics(m, &mut w.dynamics, x[0], x[1], &opts)?;
             for (r, row) in out[..36].chunks_exact_mut(6).enumerate() {
                 for (c, o) in row.iter_mut().enumerate() {
@@ -348,11 +325,7 @@ impl PyModel {
             out[42..48].copy_from_slice(cd.gx.as_slice());
             Ok(())
         })?;
-        let [mx, vx, gx]: [Bound<'py, PyAny>; 3] = split_rows(packed, &[&[6, 6], &[6], &[6]])?
-            .try_into()
-            .map_err(|_| {
-                pyo3::exceptions::PyRuntimeError::new_err("cartesian_dynamics: three results expected")
-            })?;
+        let [mx, vx, gx] = results(parts)?;
         Ok((mx, vx, gx))
     }
 
