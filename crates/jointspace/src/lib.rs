@@ -15,7 +15,9 @@
 //! | inverse kinematics: closed forms, numeric solvers, limits, paths | [`ik`] | ch. 4 |
 //! | static forces | [`statics`] | ch. 5 |
 //! | dynamics: Newton–Euler, M, V, G, C, forward and Cartesian dynamics, energies | [`dynamics`] | ch. 6 |
-//! | numerical integration, simulation | [`sim`] | ch. 6, 9 |
+//! | control laws: PD, PID, computed torque, Cartesian schemes | [`control`] | ch. 9, 10 |
+//! | DC motors, gears, sensors | [`drives`] | ch. 9, 10 |
+//! | numerical integration, closed-loop simulation | [`sim`] | ch. 6, 9, 10 |
 //! | manipulability, singularities | [`analysis`] | ch. 5, 8 |
 //! | trajectories: cubic, quintic, via points, LSPB, Cartesian paths | [`trajectory`] | ch. 7 |
 //! | batches over many configurations | [`batch`] | — |
@@ -30,7 +32,9 @@
 
 pub mod analysis;
 pub mod batch;
+pub mod control;
 pub mod data;
+pub mod drives;
 pub mod dynamics;
 pub mod error;
 pub mod ik;

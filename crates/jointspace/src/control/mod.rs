@@ -1,0 +1,94 @@
+//! Closed-loop control laws (Craig ch. 9–10): joint-space PD, PID, PD + gravity and computed
+//! torque; the Cartesian schemes of Figs. 10.12–10.15.
+//!
+//! | law | type | file |
+//! |---|---|---|
+//! | τ = Kp e + Kv ė (+ Ki ∫e, anti-windup), + Ĝ(q) | [`Pd`], [`Pid`], [`PdGravity`] | `joint.rs` |
+//! | τ = M̂ (q̈_d + Kv ė + Kp e + Ki ∫e) + V̂ + Ĝ + F̂ | [`ComputedTorque`] | `joint.rs` |
+//! | δθ = J⁻¹ δx into joint servos; τ = Jᵀ F; Mₓ, Vₓ, Gₓ decoupling | [`InverseJacobian`], [`TransposeJacobian`], [`CartesianComputedTorque`] | `cartesian.rs` |
+//!
+//! A controller reads the sensed joint state, the [`Reference`] at time t and its own
+//! continuous state z (the PID integrals; the simulator integrates ż with the plant, or by a
+//! zero-order hold when the controller is digital) and writes τ. Controllers keep no state
+//! between calls besides scratch space, so one can be cloned per worker of a batch.
+
+pub mod cartesian;
+pub mod joint;
+
+pub use cartesian::{CartesianComputedTorque, CartesianGains, InverseJacobian, TransposeJacobian};
+pub use joint::{ComputedTorque, JointGains, Pd, PdGravity, Pid};
+
+use nalgebra::{DVector, Vector6};
+
+use crate::error::Result;
+use crate::model::Model;
+use crate::spatial::Pose;
+
+/// What the controller is asked to follow at one instant; the simulator fills every field.
+///
+/// The joint and the tool reference describe the same motion: for a joint trajectory the
+/// tool fields come from forward kinematics of `q`, for a Cartesian path the joint fields
+/// from inverse kinematics of `pose`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    /// q_d, rad or m, length n.
+    pub q: DVector<f64>,
+    /// q̇_d, rad/s or m/s, length n.
+    pub qd: DVector<f64>,
+    /// q̈_d, rad/s² or m/s², length n.
+    pub qdd: DVector<f64>,
+    /// ⁰T_tool,d: the tool pose in the world frame.
+    pub pose: Pose,
+    /// [v; ω]_d: the tool's velocity, world axes at the tool origin, m/s and rad/s.
+    pub twist: Vector6<f64>,
+    /// [a; α]_d: the tool's classical acceleration, world axes at the tool origin.
+    pub acceleration: Vector6<f64>,
+}
+
+impl Reference {
+    /// A resting reference at `q` with the tool at `pose`.
+    pub fn at_rest(q: &[f64], pose: Pose) -> Reference {
+        let n = q.len();
+        Reference {
+            q: DVector::from_column_slice(q),
+            qd: DVector::zeros(n),
+            qdd: DVector::zeros(n),
+            pose,
+            twist: Vector6::zeros(),
+            acceleration: Vector6::zeros(),
+        }
+    }
+}
+
+/// A control law τ = f(t, q, q̇, reference, z).
+pub trait Controller: Send {
+    /// A short name for messages and logs, e.g. `"computed-torque"`.
+    fn name(&self) -> &'static str;
+
+    /// Length of the controller's continuous state z (the PID integrals: n), 0 by default.
+    fn state_len(&self) -> usize {
+        0
+    }
+
+    /// Errors unless the controller fits a plant `model` (same number of joints; a
+    /// model-based controller's own model may differ from the plant in its parameters only).
+    fn check(&self, model: &Model) -> Result<()>;
+
+    /// Writes the joint torques `tau` (N·m or N, length n) and the derivative `zdot` of the
+    /// controller state (length [`Controller::state_len`]) at time `t` (s), from the sensed
+    /// `q`, `qd` (length n), the `reference` and the state `z`.
+    #[allow(clippy::too_many_arguments)]
+    fn torque(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        reference: &Reference,
+        z: &[f64],
+        tau: &mut [f64],
+        zdot: &mut [f64],
+    ) -> Result<()>;
+
+    /// A copy with its own scratch space, for another worker of a batch.
+    fn boxed_clone(&self) -> Box<dyn Controller>;
+}
