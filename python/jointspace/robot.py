@@ -274,6 +274,33 @@ class Robot(_core.Model):
             q, qd, gravity=None if gravity is None else tuple(float(v) for v in gravity), armature=armature
         )
 
+    def with_drives(self, drives: Sequence[tuple[Any, Any]]) -> Robot:
+        """A copy of the robot with a DC motor and a gear per joint (Craig §9.9).
+
+        ``drives``: one ``(DCMotor, Gear)`` (or ``(DCMotor, ratio)``) per joint, from
+        ``jointspace.control``. The dynamics' rotor inertia (eta^2 I_m on M's diagonal with
+        ``armature=True``) and motor damping (with ``friction=True``) become the drives' own, and
+        ``jointspace.sim`` drives each joint through its motor's armature circuit and current loop.
+        """
+        pairs = [(motor, float(getattr(gear, "ratio", gear))) for motor, gear in drives]
+        return type(self)(self._with_drives(pairs))
+
+    def with_payload(
+        self, mass: float, com: Sequence[float] = (0.0, 0.0, 0.0), inertia: Any | None = None
+    ) -> Robot:
+        """A copy of the robot carrying a rigid payload on its tool.
+
+        ``mass`` kg; ``com`` (3,) its centre of mass in tool axes from the tool origin (m);
+        ``inertia`` (3, 3) about that centre of mass in tool axes (kg m^2), default a point mass.
+        Use it for the plant or for a controller's model to study a model mismatch.
+        """
+        inertia = np.zeros((3, 3)) if inertia is None else np.asarray(inertia, dtype=float)
+        return type(self)(self._with_payload(float(mass), tuple(float(c) for c in com), inertia.tolist()))
+
+    def with_scaled_masses(self, factor: float | Sequence[float]) -> Robot:
+        """A copy with each link's mass and inertia scaled by ``factor`` (one, or one per link)."""
+        return type(self)(self._with_scaled_masses([float(f) for f in np.atleast_1d(factor)]))
+
 
 def _inherited_members() -> str:
     """The public methods and properties ``Robot`` inherits from the binding, for its docstring."""

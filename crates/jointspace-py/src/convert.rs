@@ -34,6 +34,11 @@ pub fn to_py_err(error: Error) -> PyErr {
     exception(exception_name(&error), error.to_string())
 }
 
+/// A core [`Error`] as its exception, the message prefixed by `context` (e.g. "case 3").
+pub fn to_py_err_in(error: Error, context: &str) -> PyErr {
+    exception(exception_name(&error), format!("{context}: {error}"))
+}
+
 /// The module `jointspace.exceptions`, imported once.
 static EXCEPTIONS: PyOnceLock<Py<PyModule>> = PyOnceLock::new();
 

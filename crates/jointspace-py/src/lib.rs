@@ -4,12 +4,15 @@
 //! exceptions of `jointspace.exceptions`. No numerics live here.
 
 mod batched;
+mod control;
 mod convert;
+mod drives;
 mod dynamics;
 mod ik;
 mod ik_result;
 mod kinematics;
 mod model;
+mod sim;
 mod spatial;
 mod trajectory;
 mod urdf;
@@ -31,5 +34,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(kinematics::change_jacobian_frame, m)?)?;
     spatial::register(m)?;
     trajectory::register(m)?;
+    control::register(m)?;
+    drives::register(m)?;
+    m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::simulate_batch, m)?)?;
     Ok(())
 }

@@ -33,7 +33,7 @@ fn optional(obj: Option<&Bound<'_, PyAny>>, name: &str) -> PyResult<Option<Vec<f
 /// A joint-space trajectory made by one of Craig's methods (ch. 7).
 #[pyclass(name = "JointTrajectory", module = "jointspace._core", frozen)]
 pub struct PyJointTrajectory {
-    inner: JointTrajectory,
+    pub(crate) inner: JointTrajectory,
 }
 
 #[pymethods]
@@ -238,7 +238,7 @@ pub fn traj_via(
 /// A Cartesian path of the tool (Craig §7.5–7.7).
 #[pyclass(name = "CartesianPath", module = "jointspace._core", frozen)]
 pub struct PyCartesianPath {
-    inner: CartesianPath,
+    pub(crate) inner: CartesianPath,
 }
 
 #[pymethods]

@@ -1,0 +1,307 @@
+"""Closed-loop simulation of a robot, its controller, drives and sensors (Craig ch. 9–10).
+
+``simulate(robot, controller, reference, tf)`` runs in Rust: forward dynamics (ABA) with the
+drives' friction and rotor inertia as the plant, RK4 or semi-implicit Euler, the controller
+continuous (evaluated at every integrator stage, as the course's analysis assumes) or digital
+(every ``control_dt``, its torque held), the sensors sampled and held. It returns a
+:class:`SimResult` of logged arrays with step metrics and a plot.
+
+A controller is one of ``jointspace.control``'s (``PD``, ``PID``, ``PDGravity``,
+``ComputedTorque``, ``InverseJacobianControl``, ``TransposeJacobianControl``,
+``CartesianComputedTorque``) or any object with ``torque(t, q, qd, ref) -> tau``; ``ref`` is a
+dict of the reference's ``q``, ``qd``, ``qdd`` (n,), ``pose`` (4, 4), ``twist`` and
+``acceleration`` (6,). A Python controller runs the loop with the GIL held and costs a Python
+call per evaluation: expect it to be about 100 times slower than a built-in one.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from . import _core
+from .control.metrics import step_info
+from .exceptions import JointspaceError, ShapeError
+
+__all__ = ["Disturbance", "SimResult", "simulate", "simulate_batch"]
+
+_INTEGRATORS = ("rk4", "semi-implicit-euler")
+
+
+@dataclass(frozen=True)
+class Disturbance:
+    """An external load on the plant (the course's f_dist).
+
+    ``kind``: ``"torque"`` (joint torques, N·m or N, shape (n,)) or ``"wrench"`` (a wrench
+    [f; n] in N and N·m that the environment exerts on the tool, world axes at the tool origin,
+    shape (6,)). ``timing``: ``"constant"``, ``"step"`` (on from ``start`` s) or ``"noise"``
+    (Gaussian, ``value`` the standard deviation per component, drawn once per plant step).
+    """
+
+    kind: str
+    value: np.ndarray
+    timing: str = "constant"
+    start: float = 0.0
+
+    @classmethod
+    def torque(cls, value: ArrayLike, *, start: float | None = None, noise: bool = False) -> Disturbance:
+        """Joint torques ``value`` (n,): constant, from ``start`` (s) on, or noise of that σ."""
+        return cls("torque", np.asarray(value, dtype=float), *_timing(start, noise))
+
+    @classmethod
+    def wrench(cls, value: ArrayLike, *, start: float | None = None, noise: bool = False) -> Disturbance:
+        """A tool wrench ``value`` [f; n] (6,), world axes: constant, a step or noise."""
+        return cls("wrench", np.asarray(value, dtype=float), *_timing(start, noise))
+
+    def _spec(self) -> tuple[str, list[float], str, float]:
+        return (self.kind, [float(v) for v in np.ravel(self.value)], self.timing, float(self.start))
+
+
+def _timing(start: float | None, noise: bool) -> tuple[str, float]:
+    if noise and start is not None:
+        raise JointspaceError("a disturbance is either a step (start=...) or noise (noise=True), not both")
+    if noise:
+        return ("noise", 0.0)
+    return ("constant", 0.0) if start is None else ("step", float(start))
+
+
+@dataclass
+class SimResult:
+    """The logged samples of one closed-loop run: K rows, every ``log_every``-th plant step.
+
+    ``t`` (K,) s; ``q``, ``qd``, ``qdd`` (K, n) of the plant; ``tau`` (K, n) the torques applied
+    (after drives and limits); ``current`` and ``voltage`` (K, n) of the motors (zero without
+    one); ``x`` (K, 4, 4) the tool pose; ``q_ref`` (K, n) the joint reference; ``error`` (K, n)
+    = q_ref − q; ``energy`` (K,) kinetic + potential, J; ``notes``: what the controller
+    reported (e.g. how near a singularity it came).
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    tau: np.ndarray
+    current: np.ndarray
+    voltage: np.ndarray
+    x: np.ndarray
+    q_ref: np.ndarray
+    error: np.ndarray
+    energy: np.ndarray
+    notes: list[str] = field(default_factory=list)
+    joint_names: list[str] = field(default_factory=list)
+    title: str = ""
+
+    @classmethod
+    def _from_core(cls, log: dict[str, Any], joint_names: list[str], title: str) -> SimResult:
+        arrays = {name: np.asarray(log[name]) for name in ("t", "q", "qd", "qdd", "tau", "current", "voltage")}
+        return cls(
+            **arrays,
+            x=np.asarray(log["pose"]).reshape(-1, 4, 4),
+            q_ref=np.asarray(log["q_ref"]),
+            error=np.asarray(log["error"]),
+            energy=np.asarray(log["energy"]),
+            notes=list(log["notes"]),
+            joint_names=joint_names,
+            title=title,
+        )
+
+    @property
+    def n(self) -> int:
+        """Number of joints."""
+        return int(self.q.shape[1])
+
+    @property
+    def max_error(self) -> np.ndarray:
+        """Largest |q_ref − q| of each joint over the run, (n,)."""
+        return np.abs(self.error).max(axis=0)
+
+    def step_info(self, joint: int | None = None) -> list[dict[str, float]] | dict[str, float]:
+        """python-control's step metrics of each joint's move (rise time 10–90 %, settling into
+        2 %, overshoot in %, peak, steady state), measured from q at the start towards the final
+        reference: one dict per joint, or the dict of ``joint`` (0-based). A joint that does not
+        move gets NaN times."""
+        moves = self.q - self.q[0]
+        finals = self.q_ref[-1] - self.q[0]
+        info = [step_info(self.t, moves[:, j], finals[j]) for j in range(self.n)]
+        return info if joint is None else info[joint]
+
+    def plot(self, path: str | Path | None = None, **kwargs: Any) -> Any:
+        """Tracking error, torques and motor currents against t (``jointspace.plot.sim``)."""
+        from .plot.sim import plot_sim
+
+        return plot_sim(self, path, **kwargs)
+
+
+def _reference(robot: _core.Model, reference: Any) -> Any:
+    """The core object a reference is: a trajectory, a Cartesian path or a setpoint (n,)."""
+    core = getattr(reference, "_core", None)
+    if isinstance(core, (_core.JointTrajectory, _core.CartesianPath)):
+        return core
+    if isinstance(reference, (_core.JointTrajectory, _core.CartesianPath)):
+        return reference
+    if isinstance(reference, str):
+        return np.asarray(robot.configuration(reference), dtype=float)
+    if hasattr(reference, "sample"):
+        raise JointspaceError(
+            f"a {type(reference).__name__} cannot be simulated against: pass a trajectory of "
+            "jointspace.trajectory (joint or Cartesian), a configuration name or a setpoint q (n,)"
+        )
+    setpoint = np.asarray(reference, dtype=float)
+    if setpoint.shape != (robot.n,):
+        raise ShapeError(f"a setpoint reference must have shape ({robot.n},), got {setpoint.shape}")
+    return setpoint
+
+
+def _options(
+    robot: _core.Model,
+    tf: float,
+    dt: float,
+    control_dt: float | None,
+    integrator: str,
+    sensors: Sequence[Any] | None,
+    sensor_delay: float,
+    disturbances: Sequence[Disturbance],
+    limit_torque: bool,
+    limit_velocity: bool,
+    log_every: int,
+    seed: int,
+) -> dict[str, Any]:
+    if integrator not in _INTEGRATORS:
+        raise JointspaceError(f"integrator must be one of {', '.join(_INTEGRATORS)}, got {integrator!r}")
+    if sensors is not None and len(sensors) != robot.n:
+        raise ShapeError(f"sensors must list one sensor (or None) per joint: {robot.n}, got {len(sensors)}")
+    return {
+        "tf": float(tf),
+        "dt": float(dt),
+        "control_dt": None if control_dt is None else float(control_dt),
+        "integrator": integrator,
+        "sensors": list(sensors) if sensors is not None else [],
+        "sensor_delay": float(sensor_delay),
+        "disturbances": [d._spec() for d in disturbances],
+        "limit_torque": bool(limit_torque),
+        "limit_velocity": bool(limit_velocity),
+        "log_every": int(log_every),
+        "seed": int(seed),
+    }
+
+
+def _title(robot: _core.Model, controller: Any) -> str:
+    return f"{robot.name}: {getattr(controller, 'name', type(controller).__name__)}"
+
+
+def simulate(
+    robot: _core.Model,
+    controller: Any,
+    reference: Any,
+    tf: float,
+    *,
+    dt: float = 1e-3,
+    control_dt: float | None = None,
+    integrator: str = "rk4",
+    q0: ArrayLike | None = None,
+    qd0: ArrayLike | None = None,
+    sensors: Sequence[Any] | None = None,
+    sensor_delay: float = 0.0,
+    disturbances: Sequence[Disturbance] = (),
+    limit_torque: bool = False,
+    limit_velocity: bool = False,
+    log_every: int = 1,
+    seed: int = 0,
+) -> SimResult:
+    """Simulates ``robot`` (the plant) under ``controller`` following ``reference`` for ``tf`` s.
+
+    ``reference``: a joint trajectory or a Cartesian trajectory of ``jointspace.trajectory``
+    (held at its end after its end), a configuration name (``"qr"``) or a setpoint q (n,).
+    ``dt``: plant step (s). ``control_dt``: None for a continuous controller, or its period
+    (a multiple of ``dt``) for a digital one with zero-order hold. ``integrator``: ``"rk4"`` or
+    ``"semi-implicit-euler"``. ``q0``, ``qd0``: the start (default: the reference's start, at
+    rest). ``sensors``: one ``Encoder``/``Potentiometer``/``Tachometer`` (or None, exact) per
+    joint, sampled at the control rate and delayed by ``sensor_delay`` s. ``disturbances``: a
+    sequence of :class:`Disturbance`. ``limit_torque``/``limit_velocity`` clamp to the joint
+    limits. ``log_every``: log every k-th step. ``seed``: of every noise source.
+    """
+    options = _options(
+        robot,
+        tf,
+        dt,
+        control_dt,
+        integrator,
+        sensors,
+        sensor_delay,
+        disturbances,
+        limit_torque,
+        limit_velocity,
+        log_every,
+        seed,
+    )
+    log = _core.simulate(robot, controller, _reference(robot, reference), _vector(q0), _vector(qd0), options)
+    return SimResult._from_core(log, list(robot.joint_names), _title(robot, controller))
+
+
+def simulate_batch(
+    robot: _core.Model | Sequence[_core.Model],
+    controller: Any,
+    reference: Any,
+    tf: float,
+    *,
+    q0: ArrayLike | None = None,
+    qd0: ArrayLike | None = None,
+    **options: Any,
+) -> list[SimResult]:
+    """Many runs at once, in parallel in Rust with the GIL released (like ``mujoco.rollout``).
+
+    Any of ``robot`` (plants, e.g. payload variants), ``controller`` (e.g. gain variants),
+    ``q0`` and ``qd0`` (shape (k, n)) may be a batch of k; the others are shared. The other
+    keyword arguments are those of :func:`simulate`. Built-in controllers only.
+    """
+    robots = list(robot) if isinstance(robot, Sequence) else None
+    controllers = list(controller) if isinstance(controller, Sequence) else None
+    q0s = None if q0 is None else np.atleast_2d(np.asarray(q0, dtype=float))
+    qd0s = None if qd0 is None else np.atleast_2d(np.asarray(qd0, dtype=float))
+    sizes = {len(x) for x in (robots, controllers, q0s, qd0s) if x is not None}
+    if len(sizes) > 1:
+        raise ShapeError(f"the batched arguments have different lengths: {sorted(sizes)}")
+    k = sizes.pop() if sizes else 1
+    plants = robots or [robot] * k
+    laws = controllers or [controller] * k
+    first = plants[0]
+    opts = _options(
+        first,
+        tf,
+        options.pop("dt", 1e-3),
+        options.pop("control_dt", None),
+        options.pop("integrator", "rk4"),
+        options.pop("sensors", None),
+        options.pop("sensor_delay", 0.0),
+        options.pop("disturbances", ()),
+        options.pop("limit_torque", False),
+        options.pop("limit_velocity", False),
+        options.pop("log_every", 1),
+        options.pop("seed", 0),
+    )
+    if options:
+        raise TypeError(f"simulate_batch got unexpected keyword arguments: {', '.join(sorted(options))}")
+    cases = [
+        (
+            plant,
+            law,
+            _reference(plant, reference),
+            None if q0s is None else q0s[i],
+            None if qd0s is None else qd0s[i],
+        )
+        for i, (plant, law) in enumerate(zip(plants, laws, strict=True))
+    ]
+    logs = _core.simulate_batch(cases, opts)
+    return [
+        SimResult._from_core(log, list(plant.joint_names), _title(plant, law))
+        for log, plant, law in zip(logs, plants, laws, strict=True)
+    ]
+
+
+def _vector(value: ArrayLike | None) -> np.ndarray | None:
+    return None if value is None else np.asarray(value, dtype=float)
