@@ -6,11 +6,11 @@
 //! |---|---|---|
 //! | L di/dt + r i = v − k_e θ̇_m, τ_m = k_m i; current loop; saturation | [`crate::model::DcMotor`] | `motor.rs` |
 //! | τ = η τ_m, θ̇ = θ̇_m / η; effective inertia and damping | [`Gear`] | `gear.rs` |
-//! | encoder, potentiometer, tachometer; zero-order hold with delay | [`Sensor`], [`SampleHold`] | `sensor.rs` |
+//! | encoder, potentiometer, tachometer; zero-order hold with delay; seeded noise | [`Sensor`], [`SampleHold`], [`Gaussian`] | `sensor.rs` |
 
 pub mod gear;
 pub mod motor;
 pub mod sensor;
 
 pub use gear::Gear;
-pub use sensor::{EncoderSide, SampleHold, Sensor};
+pub use sensor::{EncoderSide, Gaussian, SampleHold, Sensor};

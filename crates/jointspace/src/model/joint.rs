@@ -82,6 +82,11 @@ pub struct Drive {
     pub gear_ratio: f64,
     /// Motor viscous damping, N·m·s/rad, motor side.
     pub motor_viscous: f64,
+    /// The DC motor that drives the joint through the gear, `None` for an ideal torque source
+    /// (the simulator then applies the commanded torque directly). Its rotor inertia and
+    /// damping are the drive's `rotor_inertia` and `motor_viscous` when set by
+    /// [`crate::Model::with_drives`].
+    pub motor: Option<DcMotor>,
 }
 
 impl Default for Drive {
@@ -93,6 +98,7 @@ impl Default for Drive {
             rotor_inertia: 0.0,
             gear_ratio: 1.0,
             motor_viscous: 0.0,
+            motor: None,
         }
     }
 }
@@ -115,6 +121,99 @@ impl Drive {
             && self.coulomb_negative == 0.0
             && self.rotor_inertia == 0.0
             && self.motor_viscous == 0.0
+    }
+}
+
+/// A permanent-magnet DC motor with its current (torque) amplifier, motor side (Craig §9.9,
+/// Fig. 9.11): the armature circuit L_a di/dt + r_a i = v − k_e θ̇_m and the torque τ_m = k_m i.
+/// Its behaviour (the circuit, the current loop, saturation) is in `drives/motor.rs`.
+///
+/// ```
+/// use jointspace::model::DcMotor;
+/// let m = DcMotor { km: 0.05, ke: 0.05, ra: 1.0, v_max: 24.0, ..DcMotor::default() };
+/// assert!((m.no_load_speed(24.0) - 480.0).abs() < 1e-12); // v / k_e, rad/s
+/// assert!((m.stall_torque(24.0) - 1.2).abs() < 1e-12); // k_m v / r_a, N·m
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DcMotor {
+    /// Torque constant k_m, N·m/A (τ_m = k_m i).
+    pub km: f64,
+    /// Back-EMF constant k_e, V·s/rad (equal to k_m in SI units for an ideal motor).
+    pub ke: f64,
+    /// Armature resistance r_a, Ω (> 0).
+    pub ra: f64,
+    /// Armature inductance L_a, H (≥ 0; 0 makes the current follow the voltage at once).
+    pub la: f64,
+    /// Rotor inertia I_m, kg·m², motor side.
+    pub rotor_inertia: f64,
+    /// Rotor bearing damping b_m, N·m·s/rad, motor side.
+    pub rotor_damping: f64,
+    /// Largest |v| the amplifier gives, V (> 0; infinite for none).
+    pub v_max: f64,
+    /// Largest |i| the current loop asks for, A (> 0; infinite for none).
+    pub i_max: f64,
+    /// Bandwidth ω_c of the current loop, rad/s (> 0): the loop's proportional gain is
+    /// K = ω_c L_a − r_a (at least 0), so that the unsaturated current error decays as
+    /// e^(−ω_c t).
+    pub current_loop_bandwidth: f64,
+}
+
+impl Default for DcMotor {
+    /// A small servo motor: k_m = k_e = 0.05, r_a = 1 Ω, L_a = 1 mH, I_m = 1e-5 kg·m², no
+    /// damping, 48 V, 20 A, a 2000 rad/s current loop (illustrative values, not a datasheet).
+    fn default() -> Self {
+        DcMotor {
+            km: 0.05,
+            ke: 0.05,
+            ra: 1.0,
+            la: 1e-3,
+            rotor_inertia: 1e-5,
+            rotor_damping: 0.0,
+            v_max: 48.0,
+            i_max: 20.0,
+            current_loop_bandwidth: 2000.0,
+        }
+    }
+}
+
+impl DcMotor {
+    /// Checks the parameters: k_m, k_e, r_a, v_max, i_max and the bandwidth > 0, L_a, I_m and
+    /// b_m ≥ 0, all finite except v_max and i_max (which may be infinite). `label` names the
+    /// motor in the error (e.g. "joint 2 'shoulder' motor").
+    pub fn check(&self, label: &str) -> crate::error::Result<()> {
+        let positive = [
+            ("km", self.km),
+            ("ke", self.ke),
+            ("ra", self.ra),
+            ("current_loop_bandwidth", self.current_loop_bandwidth),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(crate::error::Error::invalid_model(format!(
+                    "{label}: {name} = {v} must be finite and > 0"
+                )));
+            }
+        }
+        for (name, v) in [("v_max", self.v_max), ("i_max", self.i_max)] {
+            if !(v > 0.0) {
+                return Err(crate::error::Error::invalid_model(format!(
+                    "{label}: {name} = {v} must be > 0 (infinite for no limit)"
+                )));
+            }
+        }
+        let non_negative = [
+            ("la", self.la),
+            ("rotor_inertia", self.rotor_inertia),
+            ("rotor_damping", self.rotor_damping),
+        ];
+        for (name, v) in non_negative {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(crate::error::Error::invalid_model(format!(
+                    "{label}: {name} = {v} must be finite and ≥ 0"
+                )));
+            }
+        }
+        Ok(())
     }
 }
 

@@ -13,15 +13,16 @@ pub mod urdf;
 pub mod visual;
 pub mod zoo;
 
-use nalgebra::{DVector, Vector3};
+use nalgebra::{DVector, Matrix3, Vector3};
 
 pub use builder::ModelBuilder;
 pub use dh::{DhConvention, DhRow, DhTable};
-pub use joint::{Drive, Joint, JointKind, Limits};
+pub use joint::{DcMotor, Drive, Joint, JointKind, Limits};
 pub use urdf::UrdfOptions;
 pub use visual::{Geometry, Visual};
 
 use crate::error::{Error, Result, check_vector, joint_label};
+use crate::spatial::inertia::parallel_axis;
 use crate::spatial::{Inertial, Pose};
 
 /// A named frame fixed to a link: a tool point, a sensor, a URDF link merged by a fixed joint.
@@ -248,9 +249,135 @@ impl Model {
         self
     }
 
+    /// A copy whose joints are driven by DC motors through gears: `drives[i]` = (motor, gear
+    /// ratio η) of joint i, length n. Each joint's `rotor_inertia` becomes the motor's I_m, its
+    /// `motor_viscous` the motor's b_m, its `gear_ratio` η and its `motor` the motor, so that
+    /// the dynamics' armature (η² I_m on M's diagonal) and friction ((b + η² b_m) q̇) are then
+    /// the drives' own (Craig §9.9: effective inertia I + η² I_m, damping b + η² b_m). The
+    /// joint-side friction (`viscous`, Coulomb) is kept.
+    ///
+    /// Errors: a length other than n, a motor parameter out of range ([`DcMotor::check`]),
+    /// a gear ratio that is zero or not finite.
+    ///
+    /// ```
+    /// use jointspace::model::{zoo, DcMotor};
+    /// let arm = zoo::planar_2r(1.0, 1.0).unwrap();
+    /// let motor = DcMotor::default();
+    /// let driven = arm.with_drives(&[(motor, 100.0), (motor, 50.0)]).unwrap();
+    /// assert!((driven.joints()[0].drive.reflected_inertia() - 100.0 * 100.0 * motor.rotor_inertia).abs() < 1e-15);
+    /// assert!(driven.clone().with_drives(&[(motor, 0.0), (motor, 1.0)]).is_err());
+    /// ```
+    pub fn with_drives(mut self, drives: &[(DcMotor, f64)]) -> Result<Model> {
+        if drives.len() != self.dof() {
+            return Err(Error::dimension("drives", drives.len(), self.dof()));
+        }
+        for (i, (motor, ratio)) in drives.iter().enumerate() {
+            let label = joint_label(i, &self.joints[i].name);
+            motor.check(&format!("{label} motor"))?;
+            if !(ratio.is_finite() && *ratio != 0.0) {
+                return Err(Error::invalid_model(format!(
+                    "{label}: gear ratio {ratio} must be finite and non-zero (its sign is the motor's direction)"
+                )));
+            }
+        }
+        for (joint, (motor, ratio)) in self.joints.iter_mut().zip(drives) {
+            let d = &mut joint.drive;
+            d.rotor_inertia = motor.rotor_inertia;
+            d.motor_viscous = motor.rotor_damping;
+            d.gear_ratio = *ratio;
+            d.motor = Some(*motor);
+        }
+        Ok(self)
+    }
+
+    /// A copy carrying a rigid payload on the tool: `mass` (kg) with its centre of mass `com`
+    /// (m, tool frame) and its inertia tensor `inertia` (kg·m², about that centre, tool axes),
+    /// added to the tip link's inertial parameters. The combined body has mass m = m₁ + m₂,
+    /// centre c = (m₁c₁ + m₂c₂)/m and tensor Σ (ᶜIₖ + mₖ(dₖᵀdₖ 1 − dₖdₖᵀ)), dₖ = cₖ − c
+    /// (the parallel-axis theorem, Craig eq. 6.25), all in the tip's joint frame.
+    ///
+    /// Errors: a negative or non-finite mass, a non-finite centre, a tensor that is not a
+    /// rigid body's ([`Inertial::check_physical`]).
+    ///
+    /// ```
+    /// use jointspace::model::zoo;
+    /// use nalgebra::{Matrix3, Vector3};
+    /// let arm = zoo::planar_2r(1.0, 1.0).unwrap(); // 1 kg at the tip
+    /// let loaded = arm.with_payload(2.0, Vector3::zeros(), Matrix3::zeros()).unwrap();
+    /// let tip = loaded.link_inertial(1);
+    /// assert!((tip.mass - 3.0).abs() < 1e-15 && (tip.com.x - 1.0).abs() < 1e-15);
+    /// ```
+    pub fn with_payload(mut self, mass: f64, com: Vector3<f64>, inertia: Matrix3<f64>) -> Result<Model> {
+        let payload = Inertial { mass, com, inertia };
+        payload.check_physical().map_err(|e| match e {
+            Error::InvalidModel { reason } => Error::invalid_model(format!("payload: {reason}")),
+            other => other,
+        })?;
+        let tip = self.tip;
+        let in_joint = payload.expressed_in(&self.tip_from_joint);
+        self.inertials[tip] = combine(&self.inertials[tip], &in_joint);
+        Ok(self)
+    }
+
+    /// A copy with every link's mass and inertia tensor scaled (centres of mass kept, as for a
+    /// denser material): `factors` of length 1 (every link) or n (link i by `factors[i]`),
+    /// each finite and ≥ 0. For a model-error study: a controller built on the nominal model
+    /// against a plant with heavier links.
+    ///
+    /// ```
+    /// let arm = jointspace::model::zoo::planar_2r(1.0, 1.0).unwrap();
+    /// let heavy = arm.with_scaled_masses(&[1.5]).unwrap();
+    /// assert!((heavy.link_inertial(1).mass - 1.5).abs() < 1e-15);
+    /// assert!(heavy.with_scaled_masses(&[1.0, -1.0]).is_err());
+    /// ```
+    pub fn with_scaled_masses(mut self, factors: &[f64]) -> Result<Model> {
+        let n = self.dof();
+        if factors.len() != 1 && factors.len() != n {
+            return Err(Error::invalid_argument(
+                "factors",
+                format!("has length {}, expected 1 (every link) or n = {n}", factors.len()),
+            ));
+        }
+        for (k, &f) in factors.iter().enumerate() {
+            if !(f.is_finite() && f >= 0.0) {
+                return Err(Error::invalid_argument(
+                    "factors",
+                    format!("factor {f} (entry {k}) must be finite and ≥ 0"),
+                ));
+            }
+        }
+        for (i, body) in self.inertials.iter_mut().enumerate() {
+            let f = if factors.len() == 1 {
+                factors[0]
+            } else {
+                factors[i]
+            };
+            body.mass *= f;
+            body.inertia *= f;
+        }
+        Ok(self)
+    }
+
     /// A copy with another gravity vector (world frame, m/s²).
     pub fn with_gravity(mut self, gravity: Vector3<f64>) -> Model {
         self.gravity = gravity;
         self
     }
+}
+
+/// Two rigid bodies given in one frame as one: total mass, mass-weighted centre, and the
+/// tensors moved to the common centre by the parallel-axis theorem (Craig eq. 6.25).
+fn combine(a: &Inertial, b: &Inertial) -> Inertial {
+    let mass = a.mass + b.mass;
+    if mass <= 0.0 {
+        return Inertial {
+            mass: 0.0,
+            com: a.com,
+            inertia: a.inertia + b.inertia,
+        };
+    }
+    let com = (a.com * a.mass + b.com * b.mass) / mass;
+    let inertia =
+        parallel_axis(&a.inertia, a.mass, &(a.com - com)) + parallel_axis(&b.inertia, b.mass, &(b.com - com));
+    Inertial { mass, com, inertia }
 }

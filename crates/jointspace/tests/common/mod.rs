@@ -121,6 +121,7 @@ impl Rng {
             rotor_inertia: self.uniform(0.0, 1e-3),
             gear_ratio: self.uniform(-50.0, 50.0),
             motor_viscous: self.uniform(0.0, 1e-4),
+            ..Drive::default()
         }
     }
 }

@@ -26,6 +26,7 @@ fn drive(jm: f64, g: f64, b: f64, tc_pos: f64, tc_neg: f64) -> Drive {
         rotor_inertia: jm,
         gear_ratio: g,
         motor_viscous: b,
+        motor: None,
     }
 }
 
