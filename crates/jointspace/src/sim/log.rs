@@ -26,6 +26,69 @@ pub struct SimLog {
     pub q_ref: Vec<f64>,
     /// Tracking error e = q_d − q: K × n.
     pub error: Vec<f64>,
-    /// Total mechanical energy of the plant, kinetic + potential, J: K.
+    /// Total mechanical energy of the plant, kinetic (links and rotors, ½ η² I_m q̇² each) +
+    /// potential, J: K.
     pub energy: Vec<f64>,
+    /// Joint velocity reference q̇_d: K × n.
+    pub qd_ref: Vec<f64>,
+    /// Joint acceleration reference q̈_d: K × n.
+    pub qdd_ref: Vec<f64>,
+    /// The controller's torque command before limits and drives (held value for a digital
+    /// controller), N·m or N: K × n.
+    pub tau_command: Vec<f64>,
+    /// Length of the controller state z (its [`crate::control::Controller::state_len`]).
+    pub state_len: usize,
+    /// Controller state z: K × `state_len`.
+    pub z: Vec<f64>,
+    /// What happened besides the samples: saturations (torque, current, voltage, velocity) with
+    /// the first time each occurred, and what the controller reports.
+    pub notes: Vec<String>,
+}
+
+impl SimLog {
+    /// An empty log for `dof` joints and a controller state of `state_len`, with room for
+    /// `rows` samples (no reallocation while a run logs at most that many).
+    pub fn with_capacity(dof: usize, state_len: usize, rows: usize) -> SimLog {
+        let per = |width: usize| Vec::with_capacity(rows * width);
+        SimLog {
+            dof,
+            t: per(1),
+            q: per(dof),
+            qd: per(dof),
+            qdd: per(dof),
+            tau: per(dof),
+            current: per(dof),
+            voltage: per(dof),
+            pose: per(16),
+            q_ref: per(dof),
+            error: per(dof),
+            energy: per(1),
+            qd_ref: per(dof),
+            qdd_ref: per(dof),
+            tau_command: per(dof),
+            state_len,
+            z: per(state_len),
+            notes: Vec::new(),
+        }
+    }
+
+    /// Number of samples K.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Whether there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// Row k of a K × n field, e.g. `log.row(&log.q, k)`.
+    pub fn row<'a>(&self, field: &'a [f64], k: usize) -> &'a [f64] {
+        let width = if self.t.is_empty() {
+            0
+        } else {
+            field.len() / self.t.len()
+        };
+        &field[k * width..(k + 1) * width]
+    }
 }

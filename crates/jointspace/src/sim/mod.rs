@@ -11,6 +11,7 @@
 pub mod integrator;
 pub mod log;
 pub mod options;
+pub(crate) mod reference;
 pub mod simulate;
 
 pub use log::SimLog;

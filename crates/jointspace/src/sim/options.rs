@@ -4,6 +4,7 @@
 use nalgebra::{DVector, Vector6};
 
 use crate::drives::Sensor;
+use crate::ik::IkOptions;
 use crate::trajectory::{CartesianPath, JointTrajectory};
 
 /// What the controller follows.
@@ -44,7 +45,9 @@ pub enum DisturbanceKind {
 }
 
 /// An external load on the plant: joint torques (length n) or a tool wrench [f; n] (N, N·m,
-/// world axes at the tool origin, exerted by the environment on the tool).
+/// world axes at the tool origin, exerted by the environment on the tool). The simulator hands
+/// the wrench to the dynamics as −[ᵀRᵀ f; ᵀRᵀ n], the wrench the tool exerts on the environment
+/// in tool axes (ᵀR = ⁰R_tool), as [`crate::dynamics::DynamicsOptions::wrench`] defines it.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Disturbance {
     /// Torques added to the joints, N·m or N, length n (the course's f_dist).
@@ -66,7 +69,7 @@ pub enum Disturbance {
 /// Everything about a run besides the plant, the controller and the reference.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimOptions {
-    /// Final time, s (> 0).
+    /// Final time, s (> 0); the run ends at the first multiple of `dt` at or after it.
     pub tf: f64,
     /// Plant step, s (> 0).
     pub dt: f64,
@@ -82,7 +85,7 @@ pub struct SimOptions {
     pub qd0: Option<DVector<f64>>,
     /// One sensor per joint (`None`: the exact state); empty means exact everywhere.
     pub sensors: Vec<Option<Sensor>>,
-    /// Sensor delay, s (a multiple of the control period; 0 for none).
+    /// Sensor delay, s (a whole number of control periods; 0 for none; digital control only).
     pub sensor_delay: f64,
     /// External loads.
     pub disturbances: Vec<Disturbance>,
@@ -94,6 +97,12 @@ pub struct SimOptions {
     pub log_every: usize,
     /// Seed of every random source (noise, sensor noise): the same seed gives the same run.
     pub seed: u64,
+    /// The inverse kinematics of a Cartesian reference: its solver options (default: the
+    /// closed form when the model has one, else damped least squares; no random restarts, so
+    /// the branch of the previous sample is kept) and, in `mask`, the task rows that q̇_d and
+    /// q̈_d are solved on (set `[true, true, false, false, false, false]` for a planar arm's
+    /// x, y).
+    pub ik: IkOptions,
 }
 
 impl Default for SimOptions {
@@ -112,6 +121,10 @@ impl Default for SimOptions {
             limit_velocity: false,
             log_every: 1,
             seed: 0,
+            ik: IkOptions {
+                max_restarts: 0,
+                ..IkOptions::default()
+            },
         }
     }
 }
