@@ -156,10 +156,13 @@ impl Controller for Constant {
     }
 }
 
+/// One controller call: its time, the sensed q and the reference.
+type Call = (f64, Vec<f64>, Reference);
+
 /// Records every call's time, sensed q and reference, and applies zero torque.
 #[derive(Clone, Default)]
 struct Recorder {
-    calls: Arc<Mutex<Vec<(f64, Vec<f64>, Reference)>>>,
+    calls: Arc<Mutex<Vec<Call>>>,
 }
 
 impl Controller for Recorder {
@@ -376,7 +379,12 @@ fn continuous_computed_torque_tracks_a_quintic_exactly() {
     assert!(e < 1e-6, "max tracking error {e:.3e} rad");
     // after its end the reference is held at rest at qf
     let last = log.len() - 1;
-    assert!(log.row(&log.q_ref, last).iter().zip(&qf).all(|(a, b)| (a - b).abs() < 1e-12));
+    assert!(
+        log.row(&log.q_ref, last)
+            .iter()
+            .zip(&qf)
+            .all(|(a, b)| (a - b).abs() < 1e-12)
+    );
     assert!(log.row(&log.qd_ref, last).iter().all(|&v| v == 0.0));
 }
 

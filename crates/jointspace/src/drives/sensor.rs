@@ -68,9 +68,9 @@ impl Sensor {
     pub fn check(&self, label: &str) -> Result<()> {
         let bad = |reason: String| Err(Error::invalid_argument("sensors", format!("{label}: {reason}")));
         match *self {
-            Sensor::Encoder { counts_per_rev, .. } if counts_per_rev == 0 => {
-                bad("an encoder needs counts_per_rev > 0".into())
-            }
+            Sensor::Encoder {
+                counts_per_rev: 0, ..
+            } => bad("an encoder needs counts_per_rev > 0".into()),
             Sensor::Potentiometer {
                 range,
                 volts,

@@ -8,6 +8,9 @@ use crate::ik::IkOptions;
 use crate::trajectory::{CartesianPath, JointTrajectory};
 
 /// What the controller follows.
+// A run holds one reference, so the Cartesian variant's size costs nothing; boxing it would
+// make every caller write `Box::new(path)`.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum ReferenceSource {
     /// A constant joint setpoint q_d (rad or m, length n), at rest.
