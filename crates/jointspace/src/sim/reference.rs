@@ -92,6 +92,8 @@ impl ReferenceEval {
             return Ok(&self.current);
         }
         match source {
+            // a setpoint never changes: computed once
+            ReferenceSource::Setpoint(_) if !self.t_last.is_nan() => {}
             ReferenceSource::Setpoint(q) => {
                 let r = &mut self.current;
                 r.q.copy_from(q);

@@ -29,7 +29,9 @@
 //!    plant step and held over it; |q̇| is clamped to the velocity limits after each step
 //!    (`limit_velocity`).
 //!
-//! A non-finite q, q̇, τ or q̈ stops the run with an error that gives the time and advises a
+//! The log's q̈, τ, currents and voltages at a sample come from one more evaluation of ẋ at
+//! that state (continuous control with inductive motors evaluates it at every step's start,
+//! to set the currents' loop). A non-finite q, q̇, τ or q̈ stops the run with an error that gives the time and advises a
 //! smaller dt or lower gains. Nothing allocates per step: every buffer, the log included, is
 //! sized when the run starts.
 
@@ -96,7 +98,7 @@ pub struct SimCase {
 /// }
 /// let arm = zoo::planar_2r(1.0, 1.0).unwrap();
 /// let goal = nalgebra::DVector::from_vec(vec![0.5, -0.5]);
-/// let options = SimOptions { tf: 3.0, q0: Some(nalgebra::DVector::zeros(2)), ..SimOptions::default() };
+/// let options = SimOptions { tf: 5.0, q0: Some(nalgebra::DVector::zeros(2)), ..SimOptions::default() };
 /// let log = simulate(&arm, &mut Pd, &ReferenceSource::Setpoint(goal), &options).unwrap();
 /// let last = log.row(&log.error, log.len() - 1);
 /// assert!(last.iter().all(|e| e.abs() < 1e-3));
