@@ -91,4 +91,11 @@ pub trait Controller: Send {
 
     /// A copy with its own scratch space, for another worker of a batch.
     fn boxed_clone(&self) -> Box<dyn Controller>;
+
+    /// A sentence a user can act on about how the last run went, for laws that watch
+    /// something (the Cartesian schemes: how close to a singularity they came, when, and how
+    /// often they damped); `None` for laws with nothing to report.
+    fn report(&self) -> Option<String> {
+        None
+    }
 }

@@ -1,0 +1,454 @@
+//! Control-law cross-checks (Craig ch. 9–10): each law against something that is not the law
+//! itself — the plant's forward dynamics (ABA) closing the loop, hand formulas, the course's
+//! steady-state error e_ss = f_dist / kp, the statics of τ = Jᵀ F, the strictly Cartesian arm
+//! (J = I, Craig's remark on Figs. 10.12/10.13), finite differences of the Jacobian, and the
+//! closed-form Cartesian dynamics of the planar 2R arm.
+
+mod common;
+use common::{Rng, random_dh_arm, random_q, random_tree};
+
+use jointspace::Error;
+use jointspace::control::{ComputedTorque, Controller, JointGains, Pd, PdGravity, Pid, Reference};
+use jointspace::dynamics::{
+    DynamicsOptions, DynamicsWorkspace, ForwardMethod, forward_dynamics, gravity, inverse_dynamics,
+    mass_matrix,
+};
+use jointspace::model::{DhConvention, Model, zoo};
+use jointspace::sim::integrator::Rk4;
+use jointspace::spatial::Pose;
+use nalgebra::DVector;
+
+/// Friction and rotor inertia on, as the plant of a simulation runs them.
+const PLANT: DynamicsOptions = DynamicsOptions {
+    gravity: None,
+    wrench: None,
+    friction: true,
+    armature: true,
+};
+
+/// A random DH arm of `n` joints with random drives (friction, rotors), on a random base.
+fn random_arm(rng: &mut Rng, n: usize) -> Model {
+    let convention = if rng.chance(0.5) {
+        DhConvention::Standard
+    } else {
+        DhConvention::Modified
+    };
+    let (table, _) = random_dh_arm(rng, n, convention);
+    table
+        .builder("random")
+        .unwrap()
+        .base(rng.pose(0.3))
+        .build()
+        .unwrap()
+}
+
+/// The same random arm with the last link `factor` times heavier (mass and inertia): a payload.
+fn with_payload(rng: &mut Rng, n: usize, factor: f64) -> (Model, Model) {
+    let (mut table, _) = random_dh_arm(rng, n, DhConvention::Standard);
+    let plant = table.to_model("plant").unwrap();
+    let last = table.rows.last_mut().unwrap();
+    last.inertial.mass *= factor;
+    last.inertial.inertia *= factor;
+    (plant, table.to_model("with payload").unwrap())
+}
+
+/// A random joint reference of length n (tool fields unused by the joint laws).
+fn random_reference(rng: &mut Rng, model: &Model) -> Reference {
+    let n = model.dof();
+    Reference {
+        q: DVector::from_vec(random_q(rng, model)),
+        qd: DVector::from_vec(rng.vector(n, -1.0, 1.0)),
+        qdd: DVector::from_vec(rng.vector(n, -2.0, 2.0)),
+        ..Reference::at_rest(&vec![0.0; n], Pose::identity())
+    }
+}
+
+/// Random gains: kp, kv, ki with kv·kp > ki (Hurwitz), limits large enough to be inactive.
+fn random_gains(rng: &mut Rng, n: usize) -> JointGains {
+    let kp = rng.vector(n, 10.0, 100.0);
+    let kv = rng.vector(n, 2.0, 20.0);
+    let ki: Vec<f64> = kp
+        .iter()
+        .zip(&kv)
+        .map(|(p, v)| rng.uniform(0.0, 0.9) * p * v)
+        .collect();
+    JointGains::new(&kp, &kv)
+        .unwrap()
+        .with_integral(&ki, &vec![f64::INFINITY; n])
+        .unwrap()
+}
+
+fn max_abs(a: &DVector<f64>, b: &DVector<f64>) -> f64 {
+    (a - b).abs().max()
+}
+
+/// τ′ = q̈_d + Kv ė + Kp e + Ki z by hand.
+fn servo_by_hand(
+    gains: &JointGains,
+    reference: &Reference,
+    q: &[f64],
+    qd: &[f64],
+    z: &[f64],
+) -> DVector<f64> {
+    DVector::from_fn(q.len(), |i, _| {
+        reference.qdd[i]
+            + gains.kv[i] * (reference.qd[i] - qd[i])
+            + gains.kp[i] * (reference.q[i] - q[i])
+            + gains.ki[i] * z[i]
+    })
+}
+
+#[test]
+fn computed_torque_with_the_exact_model_leaves_the_servo_acceleration() {
+    // Craig Fig. 10.5 / eq. 10.11: with M̂ = M, ĥ = h the plant accelerates as q̈ = τ′, so the
+    // error obeys ë + Kv ė + Kp e + Ki ∫e = 0. The plant is ABA with friction and rotors.
+    let mut rng = Rng::new(1301);
+    let mut arms = vec![
+        zoo::puma560().unwrap(),
+        zoo::stanford().unwrap(),
+        random_tree(&mut rng),
+    ];
+    for n in [2, 3, 5, 7] {
+        arms.push(random_arm(&mut rng, n));
+    }
+    for arm in arms {
+        let n = arm.dof();
+        let gains = random_gains(&mut rng, n);
+        let mut ct = ComputedTorque::new(arm.clone(), gains.clone()).unwrap();
+        ct.check(&arm).unwrap();
+        assert_eq!(ct.state_len(), n);
+        let mut plant = DynamicsWorkspace::new(&arm);
+        for _ in 0..5 {
+            let (q, qd) = (random_q(&mut rng, &arm), rng.vector(n, -1.5, 1.5));
+            let z = rng.vector(n, -0.2, 0.2);
+            let reference = random_reference(&mut rng, &arm);
+            let (mut tau, mut zdot) = (vec![0.0; n], vec![0.0; n]);
+            ct.torque(0.0, &q, &qd, &reference, &z, &mut tau, &mut zdot)
+                .unwrap();
+            let qdd = forward_dynamics(&arm, &mut plant, &q, &qd, &tau, ForwardMethod::Aba, &PLANT).unwrap();
+            let expected = servo_by_hand(&gains, &reference, &q, &qd, &z);
+            assert!(
+                max_abs(qdd, &expected) < 1e-8 * (1.0 + expected.amax()),
+                "{}: {}",
+                arm.name(),
+                max_abs(qdd, &expected)
+            );
+            // ż = e (no limits active)
+            let e = DVector::from_fn(n, |i, _| reference.q[i] - q[i]);
+            assert!(max_abs(&DVector::from_vec(zdot), &e) < 1e-15);
+        }
+    }
+}
+
+#[test]
+fn computed_torque_with_a_wrong_model_fails_by_the_predicted_amount() {
+    // Craig eq. 10.13: with a model M̂, ĥ (here: a payload the controller believes in, or
+    // does not know of) the plant accelerates as q̈ = τ′ + M⁻¹((M̂ − M) τ′ + ĥ − h), h = V + G + F.
+    let mut rng = Rng::new(1302);
+    for n in [3, 6] {
+        let (plant_model, heavy) = with_payload(&mut rng, n, 1.8);
+        for (plant, model) in [(&plant_model, &heavy), (&heavy, &plant_model)] {
+            let gains = JointGains::critical(n, 8.0).unwrap();
+            let mut ct = ComputedTorque::new(model.clone(), gains.clone()).unwrap();
+            ct.check(plant).unwrap();
+            let (mut ws, mut ws_hat) = (DynamicsWorkspace::new(plant), DynamicsWorkspace::new(model));
+            for _ in 0..4 {
+                let (q, qd) = (random_q(&mut rng, plant), rng.vector(n, -1.0, 1.0));
+                let reference = random_reference(&mut rng, plant);
+                let mut tau = vec![0.0; n];
+                ct.torque(0.0, &q, &qd, &reference, &[], &mut tau, &mut [])
+                    .unwrap();
+                let servo = servo_by_hand(&gains, &reference, &q, &qd, &[0.0; 8][..n]);
+                assert!(max_abs(&DVector::from_column_slice(ct.servo_acceleration()), &servo) < 1e-12);
+                let qdd = forward_dynamics(plant, &mut ws, &q, &qd, &tau, ForwardMethod::Aba, &PLANT)
+                    .unwrap()
+                    .clone();
+                // The prediction from M (CRBA) and h (Newton–Euler at q̈ = 0) of both models.
+                let m = mass_matrix(plant, &mut ws, &q, true).unwrap().clone();
+                let m_hat = mass_matrix(model, &mut ws_hat, &q, true).unwrap().clone();
+                let zero = vec![0.0; n];
+                let h = inverse_dynamics(plant, &mut ws, &q, &qd, &zero, &PLANT)
+                    .unwrap()
+                    .clone();
+                let h_hat = inverse_dynamics(model, &mut ws_hat, &q, &qd, &zero, &PLANT)
+                    .unwrap()
+                    .clone();
+                let rhs = (&m_hat - &m) * &servo + h_hat - h;
+                let predicted = m.cholesky().unwrap().solve(&rhs);
+                let error = &qdd - &servo;
+                assert!(
+                    max_abs(&error, &predicted) < 1e-8 * (1.0 + predicted.amax()),
+                    "{}",
+                    max_abs(&error, &predicted)
+                );
+                assert!(error.amax() > 1e-3, "the mismatch must show: {}", error.amax());
+            }
+        }
+    }
+}
+
+#[test]
+fn pd_and_pid_follow_their_hand_formulas() {
+    let mut rng = Rng::new(1303);
+    for n in [1, 3, 6] {
+        let model = random_arm(&mut rng, n);
+        let gains = random_gains(&mut rng, n);
+        let pd_gains = JointGains::new(gains.kp.as_slice(), gains.kv.as_slice()).unwrap();
+        let mut pd = Pd::new(pd_gains.clone()).unwrap();
+        let mut pid = Pid::new(gains.clone()).unwrap();
+        pd.check(&model).unwrap();
+        pid.check(&model).unwrap();
+        assert_eq!((pd.state_len(), pid.state_len()), (0, n));
+        for _ in 0..5 {
+            let (q, qd, z) = (
+                random_q(&mut rng, &model),
+                rng.vector(n, -1.0, 1.0),
+                rng.vector(n, -1.0, 1.0),
+            );
+            let reference = random_reference(&mut rng, &model);
+            let mut tau = vec![0.0; n];
+            pd.torque(0.0, &q, &qd, &reference, &[], &mut tau, &mut [])
+                .unwrap();
+            for i in 0..n {
+                let expected =
+                    gains.kp[i] * (reference.q[i] - q[i]) + gains.kv[i] * (reference.qd[i] - qd[i]);
+                assert!((tau[i] - expected).abs() < 1e-12 * (1.0 + expected.abs()));
+            }
+            let mut zdot = vec![0.0; n];
+            pid.torque(0.0, &q, &qd, &reference, &z, &mut tau, &mut zdot)
+                .unwrap();
+            for i in 0..n {
+                let e = reference.q[i] - q[i];
+                let expected = gains.kp[i] * e + gains.kv[i] * (reference.qd[i] - qd[i]) + gains.ki[i] * z[i];
+                assert!((tau[i] - expected).abs() < 1e-12 * (1.0 + expected.abs()));
+                assert_eq!(zdot[i], e);
+            }
+        }
+    }
+}
+
+#[test]
+fn pid_anti_windup_clamps_and_holds_the_integral() {
+    let gains = JointGains::new(&[10.0, 10.0, 10.0, 10.0], &[0.0; 4])
+        .unwrap()
+        .with_integral(&[4.0; 4], &[0.5, 0.5, 0.5, 0.0])
+        .unwrap();
+    let mut pid = Pid::new(gains).unwrap();
+    // e = q_d − q = (1, −1, 1, 1); z at, beyond, inside and at a zero limit.
+    let reference = Reference::at_rest(&[1.0, -1.0, 0.0, 1.0], Pose::identity());
+    let q = [0.0, 0.0, -1.0, 0.0];
+    let z = [0.5, -0.9, -0.6, 0.0];
+    let (mut tau, mut zdot) = ([0.0; 4], [0.0; 4]);
+    pid.torque(0.0, &q, &[0.0; 4], &reference, &z, &mut tau, &mut zdot)
+        .unwrap();
+    // joint 1: at +limit, e > 0 pushes outward → held; joint 2: beyond −limit, e < 0 → held,
+    // and the law uses −0.5; joint 3: beyond −limit but e > 0 brings it back → integrates;
+    // joint 4: limit 0 disables the integral.
+    assert_eq!(zdot, [0.0, 0.0, 1.0, 0.0]);
+    assert_eq!(tau, [10.0 + 2.0, -10.0 - 2.0, 10.0 - 2.0, 10.0]);
+    // The other direction: at +limit with e < 0 the integral unwinds.
+    let reference = Reference::at_rest(&[-1.0, 0.0, 0.0, 0.0], Pose::identity());
+    pid.torque(
+        0.0,
+        &[0.0; 4],
+        &[0.0; 4],
+        &reference,
+        &[0.5, 0.0, 0.0, 0.0],
+        &mut tau,
+        &mut zdot,
+    )
+    .unwrap();
+    assert_eq!(zdot[0], -1.0);
+}
+
+/// Runs a unit mass ẍ = τ + f under `law` from rest at 0 towards the set point 1 for `tf`
+/// seconds (RK4, 1 ms); returns the final error and the final integral state.
+fn unit_mass_run(law: &mut dyn Controller, f: f64, tf: f64) -> (f64, Vec<f64>) {
+    let nz = law.state_len();
+    let reference = Reference::at_rest(&[1.0], Pose::identity());
+    let mut x = vec![0.0; 2 + nz]; // [x, ẋ, z]
+    let mut rk4 = Rk4::new(x.len());
+    let h = 1e-3;
+    for k in 0..(tf / h) as usize {
+        rk4.step(
+            |t, s, ds| {
+                let (mut tau, mut zdot) = ([0.0], vec![0.0; nz]);
+                law.torque(t, &s[..1], &s[1..2], &reference, &s[2..], &mut tau, &mut zdot)?;
+                ds[0] = s[1];
+                ds[1] = tau[0] + f;
+                ds[2..].copy_from_slice(&zdot);
+                Ok(())
+            },
+            k as f64 * h,
+            &mut x,
+            h,
+        )
+        .unwrap();
+    }
+    (1.0 - x[0], x[2..].to_vec())
+}
+
+#[test]
+fn pd_leaves_f_over_kp_and_pid_removes_it() {
+    // The course's disturbance rejection (Craig §9.7): ë + kv ė + kp e = f_dist gives the
+    // steady-state error e_ss = −f/kp here (the disturbance pushes x forward: e = 1 − x);
+    // the integral term removes it.
+    let (kp, kv, f) = (100.0, 20.0, 5.0);
+    let mut pd = Pd::new(JointGains::new(&[kp], &[kv]).unwrap()).unwrap();
+    let (e_pd, _) = unit_mass_run(&mut pd, f, 3.0);
+    assert!((e_pd + f / kp).abs() < 1e-6, "PD e_ss = {e_pd}");
+    let gains = JointGains::new(&[kp], &[kv])
+        .unwrap()
+        .with_integral(&[200.0], &[f64::INFINITY])
+        .unwrap();
+    let mut pid = Pid::new(gains).unwrap();
+    let (e_pid, z) = unit_mass_run(&mut pid, f, 10.0);
+    assert!(e_pid.abs() < 1e-5, "PID e_ss = {e_pid}");
+    assert!((z[0] + f / 200.0).abs() < 1e-5); // ki z = −f at rest
+    // A clamp smaller than f/ki keeps part of the error: ki·limit cancels only 2 of the 5 N.
+    let gains = JointGains::new(&[kp], &[kv])
+        .unwrap()
+        .with_integral(&[200.0], &[0.01])
+        .unwrap();
+    let mut clamped = Pid::new(gains).unwrap();
+    let (e_clamped, z) = unit_mass_run(&mut clamped, f, 10.0);
+    assert!((e_clamped + (f - 200.0 * 0.01) / kp).abs() < 1e-5, "{e_clamped}");
+    assert!(z[0].abs() <= 0.01 + 1e-3); // RK4 may step past the clamp once; then it holds
+}
+
+#[test]
+fn pd_gravity_holds_the_arm_at_its_set_point() {
+    // At q = q_d at rest the law is Ĝ(q): the plant (ABA with gravity) stays at rest.
+    let mut rng = Rng::new(1304);
+    for arm in [
+        zoo::puma560().unwrap(),
+        random_arm(&mut rng, 4),
+        random_tree(&mut rng),
+    ] {
+        let n = arm.dof();
+        let mut law = PdGravity::new(arm.clone(), JointGains::critical(n, 3.0).unwrap()).unwrap();
+        law.check(&arm).unwrap();
+        let mut ws = DynamicsWorkspace::new(&arm);
+        let q = random_q(&mut rng, &arm);
+        let mut tau = vec![0.0; n];
+        let reference = Reference::at_rest(&q, Pose::identity());
+        law.torque(0.0, &q, &vec![0.0; n], &reference, &[], &mut tau, &mut [])
+            .unwrap();
+        let opts = DynamicsOptions::default();
+        let qdd =
+            forward_dynamics(&arm, &mut ws, &q, &vec![0.0; n], &tau, ForwardMethod::Aba, &opts).unwrap();
+        assert!(qdd.amax() < 1e-8, "{}: {}", arm.name(), qdd.amax());
+        // Off the set point it adds Ĝ to the PD torques.
+        let reference = random_reference(&mut rng, &arm);
+        let qd = rng.vector(n, -1.0, 1.0);
+        law.torque(0.0, &q, &qd, &reference, &[], &mut tau, &mut [])
+            .unwrap();
+        let g = gravity(&arm, &mut ws, &q, None).unwrap().clone();
+        let mut pd = Pd::new(JointGains::critical(n, 3.0).unwrap()).unwrap();
+        let mut pd_tau = vec![0.0; n];
+        pd.torque(0.0, &q, &qd, &reference, &[], &mut pd_tau, &mut [])
+            .unwrap();
+        assert!(max_abs(&DVector::from_vec(tau.clone()), &(DVector::from_vec(pd_tau) + g)) < 1e-10);
+    }
+}
+
+#[test]
+fn gains_are_validated_with_messages_that_name_the_joint() {
+    let puma = zoo::puma560().unwrap();
+    let err = JointGains::new(&[1.0, 2.0], &[1.0]).unwrap_err();
+    assert!(matches!(err, Error::Dimension { .. }), "{err}");
+    let err = JointGains::new(&[1.0, f64::NAN], &[1.0, 1.0]).unwrap_err();
+    assert!(matches!(err, Error::NonFinite { .. }), "{err}");
+    let err = JointGains::new(&[1.0, -2.0], &[1.0, 1.0]).unwrap_err();
+    assert!(
+        err.to_string().contains("unstable gains") && err.to_string().contains("joint 2"),
+        "{err}"
+    );
+    assert!(JointGains::critical(3, 0.0).is_err());
+    // Against a model: the joint's name appears.
+    let mut gains = JointGains::critical(6, 4.0).unwrap();
+    gains.kv[2] = -1.0;
+    let err = gains.check(&puma).unwrap_err().to_string();
+    assert!(
+        err.contains("joint 3 '") && err.contains("unstable gains"),
+        "{err}"
+    );
+    let err = JointGains::critical(5, 4.0).unwrap().check(&puma).unwrap_err();
+    assert_eq!(err, Error::dimension("gains.kp", 5, 6));
+    // Computed torque with an integral: s³ + kv s² + kp s + ki must be Hurwitz (kv·kp > ki).
+    let gains = JointGains::critical(6, 2.0)
+        .unwrap() // kp = 4, kv = 4: kv·kp = 16
+        .with_integral(&[1.0, 1.0, 1.0, 1.0, 20.0, 1.0], &[f64::INFINITY; 6])
+        .unwrap();
+    let err = ComputedTorque::new(puma.clone(), gains).unwrap_err().to_string();
+    assert!(
+        err.contains("joint 5 '") && err.contains("kv·kp > ki") && err.contains("Hurwitz"),
+        "{err}"
+    );
+    let err = JointGains::new(&[1.0], &[1.0])
+        .unwrap()
+        .with_integral(&[1.0], &[-1.0])
+        .unwrap_err();
+    assert!(err.to_string().contains("anti-windup"), "{err}");
+    // Pd rejects an integral gain instead of ignoring it.
+    let gains = JointGains::new(&[1.0], &[1.0])
+        .unwrap()
+        .with_integral(&[1.0], &[1.0])
+        .unwrap();
+    assert!(Pd::new(gains).unwrap_err().to_string().contains("use Pid"));
+}
+
+#[test]
+fn controllers_check_the_plant_and_their_inputs() {
+    let puma = zoo::puma560().unwrap();
+    let planar = zoo::planar_2r(1.0, 1.0).unwrap();
+    let stanford = zoo::stanford().unwrap();
+    let ct = ComputedTorque::new(puma.clone(), JointGains::critical(6, 5.0).unwrap()).unwrap();
+    assert!(ct.check(&puma).is_ok());
+    let err = ct.check(&planar).unwrap_err().to_string();
+    assert!(err.contains("6 joints") && err.contains("has 2"), "{err}");
+    let err = ct.check(&stanford).unwrap_err().to_string(); // joint 3 is prismatic there
+    assert!(err.contains("joint 3") && err.contains("prismatic"), "{err}");
+    assert!(
+        Pd::new(JointGains::critical(2, 1.0).unwrap())
+            .unwrap()
+            .check(&puma)
+            .is_err()
+    );
+    // Wrong lengths and non-finite inputs are errors, not panics.
+    let mut law: Box<dyn Controller> = ct.boxed_clone();
+    let reference = Reference::at_rest(&[0.0; 6], Pose::identity());
+    let mut tau = [0.0; 6];
+    let err = law
+        .torque(0.0, &[0.0; 5], &[0.0; 6], &reference, &[], &mut tau, &mut [])
+        .unwrap_err();
+    assert_eq!(err, Error::dimension("q", 5, 6));
+    let err = law
+        .torque(0.0, &[0.0; 6], &[f64::NAN; 6], &reference, &[], &mut tau, &mut [])
+        .unwrap_err();
+    assert!(matches!(err, Error::NonFinite { .. }));
+    let short = Reference::at_rest(&[0.0; 2], Pose::identity());
+    let err = law
+        .torque(0.0, &[0.0; 6], &[0.0; 6], &short, &[], &mut tau, &mut [])
+        .unwrap_err();
+    assert_eq!(err, Error::dimension("reference.q", 2, 6));
+    let err = law
+        .torque(0.0, &[0.0; 6], &[0.0; 6], &reference, &[0.0], &mut tau, &mut [])
+        .unwrap_err();
+    assert_eq!(err, Error::dimension("z", 1, 0));
+    let mut pid = Pid::new(JointGains::critical(6, 1.0).unwrap()).unwrap();
+    let err = pid
+        .torque(
+            0.0,
+            &[0.0; 6],
+            &[0.0; 6],
+            &reference,
+            &[0.0; 6],
+            &mut tau,
+            &mut [],
+        )
+        .unwrap_err();
+    assert_eq!(err, Error::dimension("zdot", 0, 6));
+    assert_eq!(law.name(), "computed-torque");
+    assert!(law.report().is_none());
+}
