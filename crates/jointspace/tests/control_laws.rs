@@ -7,16 +7,18 @@
 mod common;
 use common::{Rng, random_dh_arm, random_q, random_tree};
 
-use jointspace::Error;
 use jointspace::control::{ComputedTorque, Controller, JointGains, Pd, PdGravity, Pid, Reference};
+use jointspace::dynamics::cartesian::cartesian_dynamics_masked;
 use jointspace::dynamics::{
-    DynamicsOptions, DynamicsWorkspace, ForwardMethod, forward_dynamics, gravity, inverse_dynamics,
-    mass_matrix,
+    DynamicsOptions, DynamicsWorkspace, ForwardMethod, cartesian_dynamics, forward_dynamics, gravity,
+    inverse_dynamics, mass_matrix,
 };
+use jointspace::kinematics::{ReferenceFrame, jacobian};
 use jointspace::model::{DhConvention, Model, zoo};
 use jointspace::sim::integrator::Rk4;
 use jointspace::spatial::Pose;
-use nalgebra::DVector;
+use jointspace::{Data, Error};
+use nalgebra::{DMatrix, DVector, Matrix2, Matrix6, Matrix6xX, Vector2, Vector3, Vector6};
 
 /// Friction and rotor inertia on, as the plant of a simulation runs them.
 const PLANT: DynamicsOptions = DynamicsOptions {
@@ -451,4 +453,215 @@ fn controllers_check_the_plant_and_their_inputs() {
     assert_eq!(err, Error::dimension("zdot", 0, 6));
     assert_eq!(law.name(), "computed-torque");
     assert!(law.report().is_none());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cartesian dynamics on a task mask
+// ---------------------------------------------------------------------------------------------
+
+const XY: [bool; 6] = [true, true, false, false, false, false];
+const XY_WZ: [bool; 6] = [true, true, false, false, false, true];
+
+/// The aligned Jacobian (6×n) at q.
+fn aligned_jacobian(model: &Model, q: &[f64]) -> Matrix6xX<f64> {
+    let mut j = Matrix6xX::zeros(model.dof());
+    jacobian(model, &mut Data::new(model), q, ReferenceFrame::Aligned, &mut j).unwrap();
+    j
+}
+
+/// J̇q̇ by central differences of the Jacobian along q̇ (independent of Newton–Euler).
+fn jdot_qd_numeric(model: &Model, q: &[f64], qd: &[f64]) -> Vector6<f64> {
+    let h = 1e-6;
+    let shifted = |s: f64| {
+        let qs: Vec<f64> = q.iter().zip(qd).map(|(a, b)| a + s * b).collect();
+        aligned_jacobian(model, &qs)
+    };
+    let jdot = (shifted(h) - shifted(-h)) / (2.0 * h);
+    Vector6::from_column_slice((jdot * DVector::from_column_slice(qd)).as_slice())
+}
+
+/// The selected rows of `j` (m×n).
+fn rows(j: &Matrix6xX<f64>, mask: [bool; 6]) -> DMatrix<f64> {
+    let picked: Vec<usize> = (0..6).filter(|&k| mask[k]).collect();
+    DMatrix::from_fn(picked.len(), j.ncols(), |r, c| j[(picked[r], c)])
+}
+
+/// The selected entries of `v`.
+fn pick(v: &Vector6<f64>, mask: [bool; 6]) -> DVector<f64> {
+    DVector::from_iterator(
+        mask.iter().filter(|&&s| s).count(),
+        (0..6).filter(|&k| mask[k]).map(|k| v[k]),
+    )
+}
+
+/// The selected block of `m`.
+fn block(m: &Matrix6<f64>, mask: [bool; 6]) -> DMatrix<f64> {
+    let picked: Vec<usize> = (0..6).filter(|&k| mask[k]).collect();
+    DMatrix::from_fn(picked.len(), picked.len(), |r, c| m[(picked[r], picked[c])])
+}
+
+#[test]
+fn cartesian_dynamics_of_the_planar_2r_in_x_y_has_its_closed_form() {
+    // Craig Example 6.7 (M, V, G with gravity along −y) and eq. 5.66 (J): Mₓ = J⁻ᵀ M J⁻¹,
+    // Vₓ = J⁻ᵀ(V − M J⁻¹ J̇q̇), Gₓ = J⁻ᵀ G (Craig eq. 6.99), all in closed form.
+    let (l1, l2, m1, m2, g) = (1.1, 0.6, 2.0, 0.7, 9.81);
+    let arm = zoo::planar_2r_with_masses(l1, l2, m1, m2).unwrap();
+    let mut ws = DynamicsWorkspace::new(&arm);
+    let options = DynamicsOptions::with_gravity(Vector3::new(0.0, -g, 0.0));
+    let mut rng = Rng::new(1310);
+    for _ in 0..10 {
+        let q = [
+            rng.uniform(-3.0, 3.0),
+            rng.pick(&[-1.0, 1.0]) * rng.uniform(0.3, 2.8),
+        ];
+        let qd = rng.vector(2, -2.0, 2.0);
+        let (s1, c1, s2, c2) = (q[0].sin(), q[0].cos(), q[1].sin(), q[1].cos());
+        let (s12, c12) = ((q[0] + q[1]).sin(), (q[0] + q[1]).cos());
+        let m = Matrix2::new(
+            l2 * l2 * m2 + 2.0 * l1 * l2 * m2 * c2 + l1 * l1 * (m1 + m2),
+            l2 * l2 * m2 + l1 * l2 * m2 * c2,
+            l2 * l2 * m2 + l1 * l2 * m2 * c2,
+            l2 * l2 * m2,
+        );
+        let v = Vector2::new(
+            -m2 * l1 * l2 * s2 * qd[1] * qd[1] - 2.0 * m2 * l1 * l2 * s2 * qd[0] * qd[1],
+            m2 * l1 * l2 * s2 * qd[0] * qd[0],
+        );
+        let gv = Vector2::new(m2 * l2 * g * c12 + (m1 + m2) * l1 * g * c1, m2 * l2 * g * c12);
+        let j = Matrix2::new(-l1 * s1 - l2 * s12, -l2 * s12, l1 * c1 + l2 * c12, l2 * c12);
+        // J̇q̇ of the tip: d/dt of ṗ = J q̇ with q̈ = 0.
+        let (w1, w12) = (qd[0], qd[0] + qd[1]);
+        let jdqd = Vector2::new(
+            -l1 * c1 * w1 * w1 - l2 * c12 * w12 * w12,
+            -l1 * s1 * w1 * w1 - l2 * s12 * w12 * w12,
+        );
+        let j_inv = j.try_inverse().unwrap();
+        let mx = j_inv.transpose() * m * j_inv;
+        let vx = j_inv.transpose() * (v - m * j_inv * jdqd);
+        let gx = j_inv.transpose() * gv;
+        let cd = *cartesian_dynamics_masked(&arm, &mut ws, &q, &qd, XY, &options).unwrap();
+        assert_eq!((cd.mask(), cd.dim()), (XY, 2));
+        let scale = 1.0 + mx.amax();
+        assert!(
+            (cd.mx.fixed_view::<2, 2>(0, 0) - mx).amax() < 1e-10 * scale,
+            "{}",
+            cd.mx
+        );
+        assert!((cd.vx.fixed_rows::<2>(0) - vx).amax() < 1e-9 * (1.0 + vx.amax()));
+        assert!((cd.gx.fixed_rows::<2>(0) - gx).amax() < 1e-9 * (1.0 + gx.amax()));
+        assert!((cd.jdot_qd.fixed_rows::<2>(0) - jdqd).amax() < 1e-12 * (1.0 + jdqd.amax()));
+        // Everything outside the mask is exactly zero.
+        for r in 0..6 {
+            for c in 0..6 {
+                if r >= 2 || c >= 2 {
+                    assert_eq!(cd.mx[(r, c)], 0.0);
+                }
+            }
+            if r >= 2 {
+                assert_eq!((cd.vx[r], cd.gx[r]), (0.0, 0.0));
+            }
+        }
+    }
+}
+
+#[test]
+fn cartesian_dynamics_mask_identities() {
+    let mut rng = Rng::new(1311);
+    let seven = random_arm(&mut rng, 7);
+    let cases: Vec<(Model, [bool; 6])> = vec![
+        (zoo::planar_2r(1.0, 0.7).unwrap(), XY), // square: M = J_mᵀ Mₓ J_m
+        (zoo::planar_3r(1.0, 1.0, 0.5).unwrap(), XY_WZ), // square
+        (zoo::planar_3r(1.0, 1.0, 0.5).unwrap(), XY), // redundant
+        (seven, [true, true, true, false, false, false]), // redundant, position only
+        (zoo::puma560().unwrap(), [true; 6]),    // the unmasked case
+        (zoo::stanford().unwrap(), [true, false, true, true, false, true]), // any subset
+    ];
+    for (arm, mask) in cases {
+        let n = arm.dof();
+        let mut ws = DynamicsWorkspace::new(&arm);
+        let options = DynamicsOptions::default();
+        for _ in 0..4 {
+            let (q, qd) = (random_q(&mut rng, &arm), rng.vector(n, -1.0, 1.0));
+            let cd = *cartesian_dynamics_masked(&arm, &mut ws, &q, &qd, mask, &options).unwrap();
+            assert_eq!(cd.mask(), mask, "{}", arm.name());
+            let j = aligned_jacobian(&arm, &q);
+            let jm = rows(&j, mask);
+            let m = mass_matrix(&arm, &mut ws, &q, false).unwrap().clone();
+            // Mₓ = (J_m M⁻¹ J_mᵀ)⁻¹ by nalgebra.
+            let m_inv = m.clone().cholesky().unwrap().inverse();
+            let expected = (&jm * &m_inv * jm.transpose()).try_inverse().unwrap();
+            let got = block(&cd.mx, mask);
+            assert!(
+                (&got - &expected).amax() < 1e-8 * (1.0 + expected.amax()),
+                "{}",
+                arm.name()
+            );
+            if jm.nrows() == n {
+                // M = J_mᵀ Mₓ J_m, with the full Jacobian and the task-row layout.
+                assert!(
+                    (j.transpose() * cd.mx * &j - &m).amax() < 1e-8 * (1.0 + m.amax()),
+                    "{}",
+                    arm.name()
+                );
+            }
+            // F_m = Mₓ ẍ_m + Vₓ + Gₓ under τ = J_mᵀ F_m, with J̇q̇ by differences.
+            let f = DVector::from_vec(rng.vector(jm.nrows(), -10.0, 10.0));
+            let tau = jm.transpose() * &f;
+            let qdd = forward_dynamics(
+                &arm,
+                &mut ws,
+                &q,
+                &qd,
+                tau.as_slice(),
+                ForwardMethod::Aba,
+                &options,
+            )
+            .unwrap()
+            .clone();
+            let xdd = &jm * qdd + pick(&jdot_qd_numeric(&arm, &q, &qd), mask);
+            // The differences' error (~1e-8 in ẍ) is amplified by Mₓ.
+            let tol = 1e-7 * (1.0 + f.amax() + got.amax() * (1.0 + xdd.amax()));
+            let predicted = &got * xdd + pick(&cd.vx, mask) + pick(&cd.gx, mask);
+            assert!(
+                (&predicted - &f).amax() < tol,
+                "{}: {}",
+                arm.name(),
+                (&predicted - &f).amax()
+            );
+        }
+    }
+}
+
+#[test]
+fn cartesian_dynamics_on_too_many_rows_suggests_a_mask() {
+    let arm = zoo::planar_3r(1.0, 1.0, 0.5).unwrap();
+    let mut ws = DynamicsWorkspace::new(&arm);
+    let options = DynamicsOptions::default();
+    let (q, qd) = ([0.2, 0.9, -0.4], [0.0; 3]);
+    let err = cartesian_dynamics(&arm, &mut ws, &q, &qd, &options).unwrap_err();
+    assert!(matches!(err, Error::Singular { .. }));
+    assert!(
+        err.to_string()
+            .contains("the arm has 3 joints; pass a mask with at most 3 task rows"),
+        "{err}"
+    );
+    let err = cartesian_dynamics_masked(&arm, &mut ws, &q, &qd, [false; 6], &options).unwrap_err();
+    assert!(matches!(err, Error::InvalidArgument { .. }), "{err}");
+    // Three rows the planar arm cannot move (z, ωx, ωy): rank 0.
+    let err = cartesian_dynamics_masked(
+        &arm,
+        &mut ws,
+        &q,
+        &qd,
+        [false, false, true, true, true, false],
+        &options,
+    )
+    .unwrap_err();
+    assert!(
+        err.to_string().contains("z, ωx, ωy") && err.to_string().contains("singular"),
+        "{err}"
+    );
+    // The stretched arm is singular in x, y, ωz.
+    let err = cartesian_dynamics_masked(&arm, &mut ws, &[0.3, 0.0, 0.0], &qd, XY_WZ, &options).unwrap_err();
+    assert!(matches!(err, Error::Singular { .. }), "{err}");
 }
