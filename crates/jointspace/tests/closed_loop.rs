@@ -897,3 +897,101 @@ fn batch_equals_single_runs() {
     let results = simulate_batch(vec![make(&cases[1]), bad]);
     assert!(results[0].is_ok() && results[1].is_err());
 }
+
+/// Effort limits clamp the command (a 1 kg mass pushed by 10 N through a 2 N limit
+/// accelerates at 2 m/s²), velocity limits clamp q̇, and the log's notes say when each began.
+#[test]
+fn limits_clamp_torque_and_velocity() {
+    let mut plant = prismatic_mass(1.0);
+    let joint = Joint {
+        limits: Limits {
+            effort: 2.0,
+            velocity: 0.5,
+            ..Limits::default()
+        },
+        ..plant.joints()[0].clone()
+    };
+    plant = ModelBuilder::new("limited")
+        .joint(joint, Inertial::point_mass(1.0, Vector3::zeros()))
+        .gravity(Vector3::zeros())
+        .build()
+        .unwrap();
+    let options = SimOptions {
+        tf: 0.1,
+        q0: Some(dv(&[0.0])),
+        limit_torque: true,
+        ..SimOptions::default()
+    };
+    let log = simulate(
+        &plant,
+        &mut Constant(vec![10.0]),
+        &ReferenceSource::Setpoint(dv(&[0.0])),
+        &options,
+    )
+    .unwrap();
+    assert!((log.qdd.last().unwrap() - 2.0).abs() < 1e-12 && (log.tau.last().unwrap() - 2.0).abs() < 1e-12);
+    assert_eq!(*log.tau_command.last().unwrap(), 10.0);
+    assert!(
+        log.notes
+            .iter()
+            .any(|n| n.contains("effort limit") && n.contains("t = 0.000000")),
+        "{:?}",
+        log.notes
+    );
+    let options = SimOptions {
+        tf: 1.0,
+        limit_velocity: true,
+        ..options
+    };
+    let log = simulate(
+        &plant,
+        &mut Constant(vec![10.0]),
+        &ReferenceSource::Setpoint(dv(&[0.0])),
+        &options,
+    )
+    .unwrap();
+    assert!(log.qd.iter().all(|&v| v <= 0.5));
+    assert_eq!(*log.qd.last().unwrap(), 0.5);
+    assert!(
+        log.notes.iter().any(|n| n.contains("velocity clamped")),
+        "{:?}",
+        log.notes
+    );
+}
+
+/// Noise (disturbances, sensors) is seeded: the same seed repeats a run, another seed does not;
+/// a noisy tachometer's readings reach a continuous controller.
+#[test]
+fn noise_is_seeded() {
+    let plant = prismatic_mass(1.0);
+    let options = |seed: u64| SimOptions {
+        tf: 0.2,
+        q0: Some(dv(&[0.0])),
+        seed,
+        sensors: vec![Some(jointspace::drives::Sensor::Tachometer { noise: 0.05 })],
+        disturbances: vec![Disturbance::JointTorque {
+            value: dv(&[1.0]),
+            kind: DisturbanceKind::Noise,
+        }],
+        ..SimOptions::default()
+    };
+    let run = |seed: u64| {
+        let mut pd = Pid {
+            kp: 100.0,
+            kv: 20.0,
+            ki: 0.0,
+            n: 1,
+        };
+        simulate(
+            &plant,
+            &mut pd,
+            &ReferenceSource::Setpoint(dv(&[0.0])),
+            &options(seed),
+        )
+        .unwrap()
+    };
+    let (a, b, c) = (run(1), run(1), run(2));
+    assert_eq!(a, b);
+    assert_ne!(a.q, c.q);
+    assert!(a.q.iter().any(|&q| q != 0.0));
+}
