@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from ..exceptions import ShapeError, SingularError
+from ..exceptions import NonFiniteError, ShapeError, SingularError
 from ._checks import finite_array
 from .second_order import SecondOrder
 
@@ -148,15 +148,16 @@ class Partitioned:
     def force(self, x: Any, xd: Any, x_ref: Any, xd_ref: Any = 0.0, xdd_ref: Any = 0.0) -> Any:
         """f = α f′ + β with f′ = ẍ_ref + kv (ẋ_ref − ẋ) + kp (x_ref − x), for the state
         (``x``, ``xd``) and the reference position, velocity and acceleration. Scalars give a
-        float, n axes an (n,) array (N, or N m for a joint)."""
-        x, xd = finite_array(x, "x"), finite_array(xd, "xd")
-        x_ref, xd_ref, xdd_ref = (
-            finite_array(v, n) for v, n in ((x_ref, "x_ref"), (xd_ref, "xd_ref"), (xdd_ref, "xdd_ref"))
-        )
+        float, n axes an (n,) array (N, or N m for a joint). A NaN or infinity in any input
+        raises NonFiniteError (checked once, on f, to keep the law cheap inside a simulation)."""
+        x, xd = np.asarray(x, dtype=float), np.asarray(xd, dtype=float)
+        x_ref, xd_ref, xdd_ref = (np.asarray(v, dtype=float) for v in (x_ref, xd_ref, xdd_ref))
         f_prime = self.servo(x_ref - x, xd_ref - xd, xdd_ref)
         alpha = np.asarray(_evaluate(self.alpha, x, xd), dtype=float)
         beta = np.asarray(_evaluate(self.beta, x, xd), dtype=float)
         f = (alpha @ f_prime if alpha.ndim == 2 else alpha * f_prime) + beta
+        if not np.all(np.isfinite(f)):  # a NaN or infinity in any input shows here
+            raise NonFiniteError(f"the control force is not finite ({f}): check x, xd and the reference")
         return float(f) if np.ndim(f) == 0 else f
 
     def __call__(self, t: float, x: Any, xd: Any) -> Any:

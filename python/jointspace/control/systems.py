@@ -47,6 +47,16 @@ class Simulation:
         return getattr(self, key)
 
 
+def _as_force(value: Any, n: int, name: str) -> np.ndarray:
+    """A force as an (n,) array (a scalar applies to every axis)."""
+    f = np.asarray(value, dtype=float)
+    if f.shape == (n,):
+        return f
+    if f.ndim == 0 or f.shape == (1,):
+        return np.full(n, float(f.reshape(-1)[0]))
+    raise ShapeError(f"{name} has shape {f.shape}, expected a scalar or ({n},)")
+
+
 class _Plant:
     """Shared machinery: a plant with n degrees of freedom and an acceleration law."""
 
@@ -61,9 +71,13 @@ class _Plant:
         state = np.asarray(state, dtype=float)
         if state.shape != (2 * self.n,):
             raise ShapeError(f"state has shape {state.shape}, expected ({2 * self.n},) = [x, xd]")
-        x, xd = state[: self.n], state[self.n :]
-        f = np.broadcast_to(np.asarray(force, dtype=float), (self.n,))
-        return np.concatenate([xd, self.acceleration(x, xd, f)])
+        return self._rate(state, _as_force(force, self.n, "force"))
+
+    def _rate(self, state: np.ndarray, force: np.ndarray) -> np.ndarray:
+        """d/dt [x, ẋ] without the input checks (the integrator's inner loop)."""
+        n = self.n
+        xd = state[n:]
+        return np.concatenate([xd, self.acceleration(state[:n], xd, force)])
 
     def simulate(
         self,
@@ -84,31 +98,38 @@ class _Plant:
         t = np.minimum(np.arange(steps + 1) * dt, tf)
         t[-1] = tf
 
+        constant = (
+            None if disturbance is None or callable(disturbance) else _as_force(disturbance, n, "disturbance")
+        )
+
         def force(time: float, state: np.ndarray) -> np.ndarray:
             f = np.zeros(n)
             if controller is not None:
-                x, xd = state[:n], state[n:]
-                u = controller(time, x[0] if n == 1 else x, xd[0] if n == 1 else xd)
-                f = f + np.broadcast_to(np.asarray(u, dtype=float), (n,))
-            if disturbance is not None:
-                d = disturbance(time) if callable(disturbance) else disturbance
-                f = f + np.broadcast_to(np.asarray(d, dtype=float), (n,))
+                if n == 1:
+                    u = controller(time, float(state[0]), float(state[1]))
+                else:
+                    u = controller(time, state[:n], state[n:])
+                f = f + _as_force(u, n, "the controller's force")
+            if constant is not None:
+                f = f + constant
+            elif disturbance is not None:
+                f = f + _as_force(disturbance(time), n, "the disturbance")
             return f
 
         def rate(time: float, state: np.ndarray) -> np.ndarray:
-            return self.derivative(time, state, force(time, state))
+            return self._rate(state, force(time, state))
 
         states = np.empty((steps + 1, 2 * n))
         forces = np.empty((steps + 1, n))
         states[0] = np.concatenate([x0, v0])
         for i in range(steps):
             y, ti, h = states[i], t[i], t[i + 1] - t[i]
-            k1 = rate(ti, y)
+            forces[i] = force(ti, y)
+            k1 = self._rate(y, forces[i])
             k2 = rate(ti + h / 2, y + h / 2 * k1)
             k3 = rate(ti + h / 2, y + h / 2 * k2)
             k4 = rate(ti + h, y + h * k3)
             states[i + 1] = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-            forces[i] = force(ti, y)
         forces[-1] = force(t[-1], states[-1])
         x, xd = states[:, :n], states[:, n:]
         if n == 1:
