@@ -11,15 +11,38 @@ Lagrangian method (Craig §6.10), symbolically:
 
 ``planar_2r()`` reproduces Craig Example 6.7; ``dh_dynamics(rows)`` handles any short DH table
 (revolute and prismatic joints, symbols or numbers). Print with ``.latex()``.
+
+The Laplace table of course §7 (F(s) = ∫_{0⁻}^∞ f(t) e^{−st} dt): ``laplace_pairs()`` lists
+f(t) ↔ F(s), ``laplace_properties()`` the rules (linearity, derivatives, integration, shifts,
+scaling, convolution); ``prop.apply(f)`` builds both sides of a rule for a concrete f, and
+``verify_property(prop, f)`` checks it with SymPy's ``laplace_transform``::
+
+    from jointspace.symbolic import laplace_symbols, verify_property
+    t = laplace_symbols()["t"]
+    verify_property("derivative", sympy.exp(-2 * t) * sympy.sin(3 * t))     # True
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
-__all__ = ["SymbolicDynamics", "dh_dynamics", "planar_2r"]
+__all__ = [
+    "LaplacePair",
+    "LaplaceProperty",
+    "SymbolicDynamics",
+    "dh_dynamics",
+    "inverse_laplace",
+    "laplace",
+    "laplace_pairs",
+    "laplace_properties",
+    "laplace_property",
+    "laplace_symbols",
+    "planar_2r",
+    "verify_laplace",
+    "verify_property",
+]
 
 
 def _sympy():
@@ -159,3 +182,216 @@ def planar_2r() -> SymbolicDynamics:
         dict(a=l1, alpha=0, d=0, theta=0, m=m2, r=(l2, 0, 0)),
     ]
     return dh_dynamics(rows, "modified", gravity=(0, -g, 0))
+
+
+# -- Laplace transform table (course §7) --------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class LaplacePair:
+    """One row of the transform table: f(t) (for t ≥ 0) ↔ F(s) = ∫_{0⁻}^∞ f(t) e^{−st} dt."""
+
+    name: str
+    f: Any
+    F: Any
+
+
+@dataclass(frozen=True)
+class LaplaceProperty:
+    """One row of the property table: ``time`` and ``frequency`` say it in words (the course's
+    notation); :meth:`apply` builds both sides for concrete functions."""
+
+    name: str
+    time: str
+    frequency: str
+    _rule: Any = field(repr=False, compare=False)
+    needs_g: bool = False
+
+    def apply(
+        self, f: Any, g: Any = None, *, a: Any = None, n: int = 2, c: tuple = (None, None)
+    ) -> tuple[Any, Any]:
+        """(h(t), H(s)) for this property applied to f(t) (and g(t) for linearity and
+        convolution), with H built by the rule from F = L[f] (and G = L[g]); ``a`` is the
+        shift or scale (default 2), ``n`` the order of the general rules, ``c`` the
+        linearity coefficients (default the symbols α, β). Expressions are in the symbols
+        of :func:`laplace_symbols` (t > 0, s)."""
+        sp = _sympy()
+        if self.needs_g and g is None:
+            raise ValueError(f"the {self.name} property needs a second function g(t)")
+        sym = laplace_symbols()
+        a = sp.Integer(2) if a is None else sp.sympify(a)
+        c1, c2 = (sp.Symbol("alpha") if c[0] is None else c[0]), (sp.Symbol("beta") if c[1] is None else c[1])
+        return self._rule(sp, sym, sp.sympify(f), None if g is None else sp.sympify(g), a, int(n), c1, c2)
+
+
+def laplace_symbols() -> dict[str, Any]:
+    """The symbols of the tables: ``t`` (time, real), ``s`` (complex frequency), ``a`` and
+    ``omega`` (positive constants), ``n`` (a positive integer), ``tau`` and ``sigma``
+    (integration variables)."""
+    sp = _sympy()
+    return {
+        "t": sp.Symbol("t", real=True),  # real, not positive: δ(t) must not evaluate to 0
+        "s": sp.Symbol("s"),
+        "a": sp.Symbol("a", positive=True),
+        "omega": sp.Symbol("omega", positive=True),
+        "n": sp.Symbol("n", integer=True, positive=True),
+        "tau": sp.Symbol("tau", positive=True),
+        "sigma": sp.Symbol("sigma"),
+    }
+
+
+def laplace(f: Any) -> Any:
+    """F(s) = L[f(t)], by SymPy (``laplace_transform(f, t, s, noconds=True)``)."""
+    sp = _sympy()
+    sym = laplace_symbols()
+    return sp.laplace_transform(sp.sympify(f), sym["t"], sym["s"], noconds=True)
+
+
+def inverse_laplace(F: Any) -> Any:
+    """f(t) = L⁻¹[F(s)], by SymPy (``inverse_laplace_transform``), with the factor u(t) that
+    SymPy puts on every term replaced by 1: the table's f(t) for t ≥ 0 (u(t − a) of a shift and
+    δ(t) stay)."""
+    sp = _sympy()
+    sym = laplace_symbols()
+    f = sp.inverse_laplace_transform(sp.sympify(F), sym["s"], sym["t"])
+    return f.subs(sp.Heaviside(sym["t"]), 1)
+
+
+def laplace_pairs() -> list[LaplacePair]:
+    """The course's transform pairs, f(t) ↔ F(s), in the symbols of :func:`laplace_symbols`:
+    the unit impulse and step, t, tⁿ, exponentials (also times t and tⁿ), sine and cosine,
+    and the damped sine and cosine (L[u] = 1/s and L[t u] = 1/s², course §7)."""
+    sp = _sympy()
+    sym = laplace_symbols()
+    t, s, a, w, n = sym["t"], sym["s"], sym["a"], sym["omega"], sym["n"]
+    return [
+        LaplacePair("unit impulse δ(t)", sp.DiracDelta(t), sp.Integer(1)),
+        LaplacePair("unit step u(t)", sp.Heaviside(t), 1 / s),
+        LaplacePair("ramp t u(t)", t, 1 / s**2),
+        LaplacePair("power tⁿ", t**n, sp.factorial(n) / s ** (n + 1)),
+        LaplacePair("exponential e^{−at}", sp.exp(-a * t), 1 / (s + a)),
+        LaplacePair("t e^{−at}", t * sp.exp(-a * t), 1 / (s + a) ** 2),
+        LaplacePair("tⁿ e^{−at}", t**n * sp.exp(-a * t), sp.factorial(n) / (s + a) ** (n + 1)),
+        LaplacePair("sine sin ωt", sp.sin(w * t), w / (s**2 + w**2)),
+        LaplacePair("cosine cos ωt", sp.cos(w * t), s / (s**2 + w**2)),
+        LaplacePair("damped sine e^{−at} sin ωt", sp.exp(-a * t) * sp.sin(w * t), w / ((s + a) ** 2 + w**2)),
+        LaplacePair(
+            "damped cosine e^{−at} cos ωt", sp.exp(-a * t) * sp.cos(w * t), (s + a) / ((s + a) ** 2 + w**2)
+        ),
+    ]
+
+
+def _initial(sp, f, t, k):
+    """f^{(k)}(0⁻): for the smooth f(t) of the tables, its value at 0 (the limit from the right)."""
+    return sp.limit(sp.diff(f, t, k), t, 0, "+")
+
+
+def _rules() -> list[tuple[str, str, str, Any, bool]]:
+    def linearity(sp, y, f, g, a, n, c1, c2):
+        return c1 * f + c2 * g, c1 * laplace(f) + c2 * laplace(g)
+
+    def t_times(sp, y, f, g, a, n, c1, c2):
+        return y["t"] * f, -sp.diff(laplace(f), y["s"])
+
+    def tn_times(sp, y, f, g, a, n, c1, c2):
+        return y["t"] ** n * f, (-1) ** n * sp.diff(laplace(f), y["s"], n)
+
+    def derivative(sp, y, f, g, a, n, c1, c2):
+        t, s = y["t"], y["s"]
+        return sp.diff(f, t), s * laplace(f) - _initial(sp, f, t, 0)
+
+    def second_derivative(sp, y, f, g, a, n, c1, c2):
+        t, s = y["t"], y["s"]
+        return sp.diff(f, t, 2), s**2 * laplace(f) - s * _initial(sp, f, t, 0) - _initial(sp, f, t, 1)
+
+    def general_derivative(sp, y, f, g, a, n, c1, c2):
+        t, s = y["t"], y["s"]
+        initial = sum(s ** (n - k) * _initial(sp, f, t, k - 1) for k in range(1, n + 1))
+        return sp.diff(f, t, n), s**n * laplace(f) - initial
+
+    def frequency_integration(sp, y, f, g, a, n, c1, c2):
+        sigma = y["sigma"]
+        F = laplace(f).subs(y["s"], sigma)
+        return f / y["t"], sp.integrate(F, (sigma, y["s"], sp.oo))
+
+    def time_integration(sp, y, f, g, a, n, c1, c2):
+        tau = y["tau"]
+        return sp.integrate(f.subs(y["t"], tau), (tau, 0, y["t"])), laplace(f) / y["s"]
+
+    def frequency_shift(sp, y, f, g, a, n, c1, c2):
+        return sp.exp(a * y["t"]) * f, laplace(f).subs(y["s"], y["s"] - a)
+
+    def time_shift(sp, y, f, g, a, n, c1, c2):
+        t = y["t"]
+        return f.subs(t, t - a) * sp.Heaviside(t - a), sp.exp(-a * y["s"]) * laplace(f)
+
+    def time_scaling(sp, y, f, g, a, n, c1, c2):
+        t, s = y["t"], y["s"]
+        return f.subs(t, a * t), laplace(f).subs(s, s / a) / a
+
+    def convolution(sp, y, f, g, a, n, c1, c2):
+        t, tau = y["t"], y["tau"]
+        h = sp.integrate(f.subs(t, tau) * g.subs(t, t - tau), (tau, 0, t))
+        return h, laplace(f) * laplace(g)
+
+    return [
+        ("linearity", "a f(t) + b g(t)", "a F(s) + b G(s)", linearity, True),
+        ("frequency-domain derivative", "t f(t)", "−F′(s)", t_times, False),
+        ("frequency-domain general derivative", "tⁿ f(t)", "(−1)ⁿ F⁽ⁿ⁾(s)", tn_times, False),
+        ("derivative", "f′(t)", "s F(s) − f(0⁻)", derivative, False),
+        ("second derivative", "f″(t)", "s² F(s) − s f(0⁻) − f′(0⁻)", second_derivative, False),
+        (
+            "general derivative",
+            "f⁽ⁿ⁾(t)",
+            "sⁿ F(s) − Σ_{k=1..n} s^{n−k} f^{(k−1)}(0⁻)",
+            general_derivative,
+            False,
+        ),
+        ("frequency-domain integration", "f(t)/t", "∫_s^∞ F(σ) dσ", frequency_integration, False),
+        ("time-domain integration", "∫_0^t f(τ) dτ", "F(s)/s", time_integration, False),
+        ("frequency shifting", "e^{at} f(t)", "F(s − a)", frequency_shift, False),
+        ("time shifting", "f(t − a) u(t − a)", "e^{−as} F(s)", time_shift, False),
+        ("time scaling", "f(at)", "F(s/a)/a", time_scaling, False),
+        ("convolution", "(f * g)(t) = ∫_0^t f(τ) g(t − τ) dτ", "F(s) G(s)", convolution, True),
+    ]
+
+
+def laplace_properties() -> list[LaplaceProperty]:
+    """The course's property table (linearity; t f and tⁿ f; first, second and general
+    derivative; frequency- and time-domain integration; frequency and time shifting; time
+    scaling; convolution) as :class:`LaplaceProperty` rows. The initial values f^{(k)}(0⁻) are
+    those of the smooth f(t) at 0 (the table's functions are f(t) u(t), continuous for t ≥ 0)."""
+    return [LaplaceProperty(name, time, freq, rule, needs_g) for name, time, freq, rule, needs_g in _rules()]
+
+
+def laplace_property(name: str) -> LaplaceProperty:
+    """The property called ``name`` (see :func:`laplace_properties`)."""
+    table = {p.name: p for p in laplace_properties()}
+    if name not in table:
+        from .exceptions import UnknownNameError
+
+        raise UnknownNameError(f"unknown Laplace property '{name}'; known: {', '.join(table)}")
+    return table[name]
+
+
+def verify_laplace(f: Any, F: Any, points: tuple[float, ...] = (0.7, 1.9, 3.4, 7.3)) -> bool:
+    """Whether L[f(t)] = F(s), by SymPy's ``laplace_transform``: true when the difference
+    simplifies to 0, or, when SymPy cannot simplify it (e.g. atan(1/s) + atan(s) − π/2) and it
+    depends on s alone, when it vanishes (|·| < 1e-12) at the real ``points`` (inside the
+    region of convergence of the table's functions)."""
+    sp = _sympy()
+    difference = sp.simplify(laplace(f) - sp.sympify(F))
+    if difference == 0:
+        return True
+    s = laplace_symbols()["s"]
+    if difference.free_symbols != {s} or difference.has(sp.LaplaceTransform):
+        return False
+    return all(abs(complex(difference.subs(s, p).evalf())) < 1e-12 for p in points)
+
+
+def verify_property(prop: LaplaceProperty | str, f: Any, g: Any = None, **params: Any) -> bool:
+    """Whether ``prop`` holds for the concrete f (and g): L[h(t)] = H(s) for
+    (h, H) = prop.apply(f, g, **params), with L computed by SymPy."""
+    prop = laplace_property(prop) if isinstance(prop, str) else prop
+    h, H = prop.apply(f, g, **params)
+    return verify_laplace(h, H)
