@@ -11,9 +11,11 @@ holds for the nonlinear spring of §8. For n axes, α = M (invertible) and β = 
 decoupled error equations when Kp, Kv are diagonal. ::
 
     from jointspace.control import Partitioned, gains
-    law = Partitioned.nonlinear_spring(m=2.0, b=0.5, q=3.0, *gains(wn=4.0))
-    law.force(x=0.1, xd=0.0, x_ref=0.0)           # f (N)
-    law.error_dynamics()                           # SecondOrder(m=1, b=8, k=16; critically damped)
+    kp, kv = gains(wn=4.0)                          # (16, 8): critically damped unit mass
+    law = Partitioned.nonlinear_spring(m=2.0, b=0.5, q=3.0, kp=kp, kv=kv)
+    law.force(x=0.1, xd=0.0, x_ref=0.0)            # −3.197 N = 2 (16 · −0.1) + 3 · 0.1³
+    law.error_dynamics()                            # SecondOrder(m=1, b=8, k=16; critically damped)
+    tracking = law.following(lambda t: (sin(t), cos(t), -sin(t)))   # a controller (t, x, ẋ) → f
 """
 
 from __future__ import annotations
