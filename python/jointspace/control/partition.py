@@ -177,7 +177,7 @@ class Partitioned:
         scalar gains, a tuple with one per axis for diagonal gains."""
         kp, kv = self.servo.kp, self.servo.kv
         if np.ndim(kp) == 0 and np.ndim(kv) == 0:
-            return SecondOrder(1.0, kv, kp)
+            return SecondOrder(1.0, float(kv), float(kp))
         n = max(np.size(kp), np.size(kv))
         kp, kv = np.broadcast_to(kp, (n,)), np.broadcast_to(kv, (n,))
         return tuple(SecondOrder(1.0, float(v), float(p)) for p, v in zip(kp, kv, strict=True))

@@ -98,8 +98,9 @@ class _Plant:
         t = np.minimum(np.arange(steps + 1) * dt, tf)
         t[-1] = tf
 
+        varying = disturbance if callable(disturbance) else None
         constant = (
-            None if disturbance is None or callable(disturbance) else _as_force(disturbance, n, "disturbance")
+            None if disturbance is None or varying is not None else _as_force(disturbance, n, "disturbance")
         )
 
         def force(time: float, state: np.ndarray) -> np.ndarray:
@@ -112,8 +113,8 @@ class _Plant:
                 f = f + _as_force(u, n, "the controller's force")
             if constant is not None:
                 f = f + constant
-            elif disturbance is not None:
-                f = f + _as_force(disturbance(time), n, "the disturbance")
+            elif varying is not None:
+                f = f + _as_force(varying(time), n, "the disturbance")
             return f
 
         def rate(time: float, state: np.ndarray) -> np.ndarray:

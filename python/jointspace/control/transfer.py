@@ -161,9 +161,7 @@ class TransferFunction:
         residues: list[complex] = []
         poles: list[complex] = []
         for i, (p, m) in enumerate(zip(distinct, mult, strict=True)):
-            others = np.concatenate(
-                [np.repeat(distinct[j], mult[j]) for j in range(len(distinct)) if j != i] or [[]]
-            )
+            others = np.repeat(np.delete(distinct, i), np.delete(mult, i))
             q = lead * (np.poly(others) if others.size else np.ones(1))
             # g(s) = remainder(s)/q(s) as power series in (s − p): g = n / q term by term.
             n_t = _taylor(remainder, p, m)
