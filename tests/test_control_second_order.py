@@ -238,3 +238,27 @@ def test_step_info_scales_with_the_force():
     assert info["peak"] == pytest.approx(ref["Peak"], rel=1e-5)
     assert info["overshoot"] == pytest.approx(ref["Overshoot"], abs=1e-3)
     assert info["settling_time"] == pytest.approx(ref["SettlingTime"], abs=2 * T[1])
+
+
+def test_underdamped_amplitude_phase_form():
+    # x(t) = r e^{λt} cos(μt − δ) with c₁ = r cos δ, c₂ = r sin δ (course §7).
+    s = SecondOrder(1.3, 0.8, 7.0)
+    c = s.coefficients(x0=0.4, v0=-2.0)
+    t = np.linspace(0, 5, 101)
+    np.testing.assert_allclose(
+        s.response(t, 0.4, -2.0), c.r * np.exp(c.lam * t) * np.cos(c.mu * t - c.delta), atol=1e-14
+    )
+
+
+@pytest.mark.peer
+def test_closed_loop_against_control_feedback():
+    # f = −kp x − kv ẋ around 1/(m s² + b s + k) is the unity feedback of C(s) = kp + kv s.
+    control = peer("control")
+    s, kp, kv = SecondOrder(2.0, 0.4, 3.0), 50.0, 12.0
+    loop = control.feedback(control.tf([1.0], [s.m, s.b, s.k]), control.tf([kv, kp], [1.0]))
+    closed = s.closed_loop(kp, kv)
+    np.testing.assert_allclose(
+        np.sort_complex(closed.poles), np.sort_complex(control.poles(loop)), rtol=1e-12
+    )
+    T = np.linspace(0, 4, 201)
+    np.testing.assert_allclose(closed.step(T), control.step_response(loop, T).outputs, atol=1e-12)
