@@ -91,7 +91,7 @@ def mujoco_rates(urdf, reference, q0, steps):
     data = mujoco.MjData(model)
     n = model.nv
     kp, kv = control.gains(WN, ZETA)
-    samples = reference.sample(np.arange(steps) * DT)
+    q_d, qd_d, qdd_d = reference.sample(np.minimum(np.arange(steps) * DT, reference.end))
     tau = np.zeros(n)
 
     def controlled():
@@ -99,7 +99,7 @@ def mujoco_rates(urdf, reference, q0, steps):
         data.qpos[:] = q0
         mujoco.mj_forward(model, data)
         for k in range(steps):
-            acc = samples.qdd[k] + kv * (samples.qd[k] - data.qvel) + kp * (samples.q[k] - data.qpos)
+            acc = qdd_d[k] + kv * (qd_d[k] - data.qvel) + kp * (q_d[k] - data.qpos)
             mujoco.mj_mulM(model, data, tau, acc)
             data.qfrc_applied[:] = tau + data.qfrc_bias
             mujoco.mj_step(model, data)
@@ -142,13 +142,13 @@ def pinocchio_rate(robot, urdf, reference, q0, steps):
         model = pin.buildModelFromUrdf(path)
     data = model.createData()
     kp, kv = control.gains(WN, ZETA)
-    samples = reference.sample(np.arange(steps) * DT)
+    q_d, qd_d, qdd_d = reference.sample(np.minimum(np.arange(steps) * DT, reference.end))
 
     def loop():
         q, qd = q0.copy(), np.zeros(model.nv)
         for k in range(steps):
-            e, ed = samples.q[k] - q, samples.qd[k] - qd
-            tau = pin.rnea(model, data, q, qd, samples.qdd[k] + kv * ed + kp * e)
+            e, ed = q_d[k] - q, qd_d[k] - qd
+            tau = pin.rnea(model, data, q, qd, qdd_d[k] + kv * ed + kp * e)
             k1v, k1a = qd, pin.aba(model, data, q, qd, tau)
             k2v = qd + 0.5 * DT * k1a
             k2a = pin.aba(model, data, q + 0.5 * DT * k1v, k2v, tau)

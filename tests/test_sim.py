@@ -18,6 +18,12 @@ def puma() -> js.Robot:
     return js.models.puma560()
 
 
+@pytest.fixture(scope="module")
+def bare_puma(puma) -> js.Robot:
+    """The Puma 560's links without its drives: no friction, no rotor inertia."""
+    return puma.dh_table("standard").to_robot("puma560 without drives")
+
+
 def slider(mass: float = 2.0) -> js.Robot:
     """A 1-DoF mass on a horizontal prismatic joint (its axis the world x axis): no gravity
     acts along it, so it is the course's m ẍ = f."""
@@ -76,9 +82,12 @@ def test_pd_steady_state_error_is_the_disturbance_over_kp() -> None:
     assert abs(with_integral.error[-1, 0]) < 1e-3 * abs(result.error[-1, 0])
 
 
-def test_digital_control_error_shrinks_with_the_control_period(puma) -> None:
+def test_digital_control_error_shrinks_with_the_control_period(puma, bare_puma) -> None:
+    # Without Coulomb friction: compensating it from sampled velocities chatters about q̇ = 0
+    # with an amplitude set by the friction, not by the period.
     q0 = puma.configuration("qz")
     reference = tj.quintic(q0, puma.configuration("qr"), 1.0)
+    puma = bare_puma
     law = control.ComputedTorque(puma, *control.gains(20.0))
     errors = []
     periods = [8e-3, 4e-3, 2e-3]
@@ -114,12 +123,14 @@ def test_the_log_has_the_documented_shapes_and_meanings(puma) -> None:
     assert not result.current.any()
 
 
-def test_a_passive_arm_keeps_its_energy(puma) -> None:
+def test_a_passive_arm_keeps_its_energy(puma, bare_puma) -> None:
+    qn = puma.configuration("qn")
+    puma = bare_puma
     class Zero:
         def torque(self, t, q, qd, ref):
             return np.zeros(6)
 
-    result = sim.simulate(puma, Zero(), "qz", 0.5, dt=1e-3, q0=puma.configuration("qn"), qd0=np.full(6, 0.5))
+    result = sim.simulate(puma, Zero(), "qz", 0.5, dt=1e-3, q0=qn, qd0=np.full(6, 0.5))
     assert np.ptp(result.energy) < 1e-8 * np.abs(result.energy).max()
 
 
@@ -159,7 +170,7 @@ def test_step_info_of_a_setpoint_move_is_python_controls_second_order() -> None:
     wn, zeta = 8.0, 0.5
     kp, kv = control.gains(wn, zeta)
     result = sim.simulate(robot, control.PD(robot, kp, kv), [1.0], 3.0, dt=1e-4, q0=[0.0])
-    expected = control.SecondOrder.from_wn_zeta(wn, zeta).step_info()
+    expected = control.SecondOrder(1.0, kv, kp).step_info(f=kp)  # a unit step of the setpoint
     got = result.step_info(0)
     for key in ("rise_time", "settling_time", "peak"):
         assert got[key] == pytest.approx(expected[key], rel=2e-3, abs=2e-4), key

@@ -36,9 +36,12 @@ def pinocchio_closed_loop(model, reference, q0, kp, kv, t_eval):
 
     def derivative(t, x):
         q, qd = x[:n], x[n:]
-        s = reference.sample(np.array([t]))
-        e, ed = s.q[0] - q, s.qd[0] - qd
-        tau = pin.rnea(model, data, q, qd, s.qdd[0] + kv * ed + kp * e)
+        # The reference holds its end at rest after its end, as jointspace.sim's does.
+        q_d, qd_d, qdd_d = reference.sample(min(t, reference.end))
+        if t > reference.end:
+            qd_d, qdd_d = np.zeros(n), np.zeros(n)
+        e, ed = q_d - q, qd_d - qd
+        tau = pin.rnea(model, data, q, qd, qdd_d + kv * ed + kp * e)
         return np.concatenate([qd, pin.aba(model, data, q, qd, tau)])
 
     x0 = np.concatenate([q0, np.zeros(n)])

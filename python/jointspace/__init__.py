@@ -10,7 +10,7 @@ A Rust core with a numpy front::
 
 from __future__ import annotations
 
-from . import exceptions, models, spatial, trajectory
+from . import control, exceptions, models, sim, spatial, trajectory
 from ._core import __version__
 from .exceptions import JointspaceError
 from .ik import IKSolution, IKSolutions
@@ -24,8 +24,10 @@ __all__ = [
     "JointspaceError",
     "Robot",
     "__version__",
+    "control",
     "exceptions",
     "models",
+    "sim",
     "spatial",
     "trajectory",
 ]

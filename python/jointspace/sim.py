@@ -170,6 +170,7 @@ def _options(
     limit_velocity: bool,
     log_every: int,
     seed: int,
+    mask: Sequence[bool] | None,
 ) -> dict[str, Any]:
     if integrator not in _INTEGRATORS:
         raise JointspaceError(f"integrator must be one of {', '.join(_INTEGRATORS)}, got {integrator!r}")
@@ -187,6 +188,7 @@ def _options(
         "limit_velocity": bool(limit_velocity),
         "log_every": int(log_every),
         "seed": int(seed),
+        "mask": None if mask is None else [bool(m) for m in mask],
     }
 
 
@@ -212,6 +214,7 @@ def simulate(
     limit_velocity: bool = False,
     log_every: int = 1,
     seed: int = 0,
+    mask: Sequence[bool] | None = None,
 ) -> SimResult:
     """Simulates ``robot`` (the plant) under ``controller`` following ``reference`` for ``tf`` s.
 
@@ -223,7 +226,9 @@ def simulate(
     rest). ``sensors``: one ``Encoder``/``Potentiometer``/``Tachometer`` (or None, exact) per
     joint, sampled at the control rate and delayed by ``sensor_delay`` s. ``disturbances``: a
     sequence of :class:`Disturbance`. ``limit_torque``/``limit_velocity`` clamp to the joint
-    limits. ``log_every``: log every k-th step. ``seed``: of every noise source.
+    limits. ``log_every``: log every k-th step. ``seed``: of every noise source. ``mask``: for a
+    Cartesian reference, the task rows [x, y, z, ωx, ωy, ωz] its joint reference follows (see
+    ``control.task_mask``; default all six).
     """
     options = _options(
         robot,
@@ -238,6 +243,7 @@ def simulate(
         limit_velocity,
         log_every,
         seed,
+        mask,
     )
     log = _core.simulate(robot, controller, _reference(robot, reference), _vector(q0), _vector(qd0), options)
     return SimResult._from_core(log, list(robot.joint_names), _title(robot, controller))
@@ -283,6 +289,7 @@ def simulate_batch(
         options.pop("limit_velocity", False),
         options.pop("log_every", 1),
         options.pop("seed", 0),
+        options.pop("mask", None),
     )
     if options:
         raise TypeError(f"simulate_batch got unexpected keyword arguments: {', '.join(sorted(options))}")

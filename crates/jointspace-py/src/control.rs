@@ -6,6 +6,7 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use jointspace::control::{ComputedTorque, Controller, JointGains, Pd, PdGravity, Pid, Reference};
 use jointspace::{Error, Model};
 use numpy::{PyArray1, PyArrayMethods};
+use pyo3::PyClassInitializer;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -101,9 +102,9 @@ pub struct PyPd;
 impl PyPd {
     /// PD for `robot`'s joints; `kp` (1/s²·…), `kv`: a number or one per joint.
     #[new]
-    fn new(robot: PyRef<'_, PyModel>, kp: &Bound<'_, PyAny>, kv: &Bound<'_, PyAny>) -> PyResult<(Self, PyController)> {
+    fn new(robot: PyRef<'_, PyModel>, kp: &Bound<'_, PyAny>, kv: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<Self>> {
         let law = Pd::new(gains(robot.model.dof(), kp, kv, None)?).py()?;
-        Ok((PyPd, PyController::new(law)))
+        Ok(PyClassInitializer::from(PyController::new(law)).add_subclass(PyPd))
     }
 }
 
@@ -122,10 +123,10 @@ impl PyPid {
         kv: &Bound<'_, PyAny>,
         ki: &Bound<'_, PyAny>,
         integral_limit: Option<Bound<'_, PyAny>>,
-    ) -> PyResult<(Self, PyController)> {
+    ) -> PyResult<PyClassInitializer<Self>> {
         let limit = unlimited(robot.py(), integral_limit)?;
         let law = Pid::new(gains(robot.model.dof(), kp, kv, Some((ki, &limit)))?).py()?;
-        Ok((PyPid, PyController::new(law)))
+        Ok(PyClassInitializer::from(PyController::new(law)).add_subclass(PyPid))
     }
 }
 
@@ -138,10 +139,10 @@ impl PyPdGravity {
     /// PD plus the gravity torques of `robot` (the controller's model, which may differ from
     /// the plant).
     #[new]
-    fn new(robot: PyRef<'_, PyModel>, kp: &Bound<'_, PyAny>, kv: &Bound<'_, PyAny>) -> PyResult<(Self, PyController)> {
+    fn new(robot: PyRef<'_, PyModel>, kp: &Bound<'_, PyAny>, kv: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<Self>> {
         let g = gains(robot.model.dof(), kp, kv, None)?;
         let law = PdGravity::new(own_model(&robot), g).py()?;
-        Ok((PyPdGravity, PyController::new(law)))
+        Ok(PyClassInitializer::from(PyController::new(law)).add_subclass(PyPdGravity))
     }
 }
 
@@ -161,12 +162,12 @@ impl PyComputedTorque {
         kv: &Bound<'_, PyAny>,
         ki: Option<Bound<'_, PyAny>>,
         integral_limit: Option<Bound<'_, PyAny>>,
-    ) -> PyResult<(Self, PyController)> {
+    ) -> PyResult<PyClassInitializer<Self>> {
         let limit = unlimited(robot.py(), integral_limit)?;
         let integral = ki.as_ref().map(|k| (k, &limit));
         let g = gains(robot.model.dof(), kp, kv, integral)?;
         let law = ComputedTorque::new(own_model(&robot), g).py()?;
-        Ok((PyComputedTorque, PyController::new(law)))
+        Ok(PyClassInitializer::from(PyController::new(law)).add_subclass(PyComputedTorque))
     }
 }
 

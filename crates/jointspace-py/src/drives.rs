@@ -4,6 +4,7 @@
 use jointspace::drives::{EncoderSide, Gear, Sensor};
 use jointspace::model::DcMotor;
 use nalgebra::{Matrix3, Vector3};
+use pyo3::PyClassInitializer;
 use pyo3::prelude::*;
 
 use crate::convert::IntoPy;
@@ -12,7 +13,6 @@ use crate::model::PyModel;
 /// A DC torque motor (Craig §9.9): L di/dt + r i = v − k_e θ̇_m, τ_m = k_m i, with a current
 /// loop that sets v so that the wanted current flows, and voltage and current limits.
 #[pyclass(frozen, name = "DCMotor", module = "jointspace._core")]
-#[derive(Clone)]
 pub struct PyDcMotor {
     pub motor: DcMotor,
 }
@@ -109,7 +109,6 @@ impl PyDcMotor {
 
 /// A gear of ratio η between motor and joint: τ = η τ_m, θ̇ = θ̇_m / η (Craig §9.9).
 #[pyclass(frozen, name = "Gear", module = "jointspace._core")]
-#[derive(Clone)]
 pub struct PyGear {
     pub gear: Gear,
 }
@@ -196,7 +195,7 @@ pub struct PyEncoder;
 impl PyEncoder {
     #[new]
     #[pyo3(signature = (counts_per_rev, side = "motor"))]
-    fn new(counts_per_rev: u32, side: &str) -> PyResult<(Self, PySensor)> {
+    fn new(counts_per_rev: u32, side: &str) -> PyResult<PyClassInitializer<Self>> {
         let side = match side {
             "motor" => EncoderSide::Motor,
             "joint" => EncoderSide::Joint,
@@ -204,7 +203,7 @@ impl PyEncoder {
                 return Err(jointspace::Error::unknown_name("encoder side", other, ["motor", "joint"])).py();
             }
         };
-        Ok((PyEncoder, PySensor::checked(Sensor::Encoder { counts_per_rev, side })?))
+        Ok(PyClassInitializer::from(PySensor::checked(Sensor::Encoder { counts_per_rev, side })?).add_subclass(PyEncoder))
     }
 }
 
@@ -217,14 +216,14 @@ pub struct PyPotentiometer;
 impl PyPotentiometer {
     #[new]
     #[pyo3(signature = (range, volts = 5.0, adc_bits = 12, noise = 0.0))]
-    fn new(range: (f64, f64), volts: f64, adc_bits: u32, noise: f64) -> PyResult<(Self, PySensor)> {
+    fn new(range: (f64, f64), volts: f64, adc_bits: u32, noise: f64) -> PyResult<PyClassInitializer<Self>> {
         let sensor = Sensor::Potentiometer {
             range,
             volts,
             adc_bits,
             noise,
         };
-        Ok((PyPotentiometer, PySensor::checked(sensor)?))
+        Ok(PyClassInitializer::from(PySensor::checked(sensor)?).add_subclass(PyPotentiometer))
     }
 }
 
@@ -236,8 +235,8 @@ pub struct PyTachometer;
 impl PyTachometer {
     #[new]
     #[pyo3(signature = (noise = 0.0))]
-    fn new(noise: f64) -> PyResult<(Self, PySensor)> {
-        Ok((PyTachometer, PySensor::checked(Sensor::Tachometer { noise })?))
+    fn new(noise: f64) -> PyResult<PyClassInitializer<Self>> {
+        Ok(PyClassInitializer::from(PySensor::checked(Sensor::Tachometer { noise })?).add_subclass(PyTachometer))
     }
 }
 
@@ -245,8 +244,8 @@ impl PyTachometer {
 impl PyModel {
     /// A copy of the model with a DC motor and a gear ratio per joint: the dynamics' rotor
     /// inertia (η² I_m), motor damping and the simulator's motors are then the drives' own.
-    fn _with_drives(&self, drives: Vec<(PyDcMotor, f64)>) -> PyResult<PyModel> {
-        let pairs: Vec<(DcMotor, f64)> = drives.into_iter().map(|(m, ratio)| (m.motor, ratio)).collect();
+    fn _with_drives(&self, drives: Vec<(PyRef<'_, PyDcMotor>, f64)>) -> PyResult<PyModel> {
+        let pairs: Vec<(DcMotor, f64)> = drives.iter().map(|(m, ratio)| (m.motor, *ratio)).collect();
         Ok(PyModel::wrap((*self.model).clone().with_drives(&pairs).py()?))
     }
 

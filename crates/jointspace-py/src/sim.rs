@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use jointspace::Error;
 use jointspace::control::Controller;
+use jointspace::ik::IkOptions;
 use jointspace::sim::{
     self, Disturbance, DisturbanceKind, Integrator, ReferenceSource, SimCase, SimLog, SimOptions,
 };
@@ -92,6 +93,7 @@ fn options(d: &Bound<'_, PyDict>, q0: Option<Vec<f64>>, qd0: Option<Vec<f64>>) -
         .into_iter()
         .map(disturbance)
         .collect::<PyResult<Vec<_>>>()?;
+    let defaults = SimOptions::default();
     Ok(SimOptions {
         tf: get("tf")?.extract()?,
         dt: get("dt")?.extract()?,
@@ -106,6 +108,10 @@ fn options(d: &Bound<'_, PyDict>, q0: Option<Vec<f64>>, qd0: Option<Vec<f64>>) -
         limit_velocity: get("limit_velocity")?.extract()?,
         log_every: get("log_every")?.extract()?,
         seed: get("seed")?.extract()?,
+        ik: IkOptions {
+            mask: get("mask")?.extract::<Option<[bool; 6]>>()?.unwrap_or(defaults.ik.mask),
+            ..defaults.ik
+        },
     })
 }
 

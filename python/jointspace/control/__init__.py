@@ -1,4 +1,14 @@
-"""Control (Craig ch. 9–10, course §7–8): the linear-systems toolkit, in Python.
+"""Control (Craig ch. 9–10, course §7–8): the control laws of the closed loop, the drives and
+sensors it runs through, and the linear-systems toolkit.
+
+- the laws, in Rust (``jointspace.sim`` runs them): :class:`PD`, :class:`PID`,
+  :class:`PDGravity`, :class:`ComputedTorque` in joint space; :class:`InverseJacobianControl`,
+  :class:`TransposeJacobianControl`, :class:`CartesianComputedTorque` in Cartesian space, with
+  :func:`task_mask` for arms of fewer than six joints; any object with
+  ``torque(t, q, qd, ref) -> tau`` is a controller too (slower);
+- drives and sensors: :class:`DCMotor`, :class:`Gear` (attach them with
+  ``robot.with_drives``), :class:`Encoder`, :class:`Potentiometer`, :class:`Tachometer`;
+- :func:`step_info` of sampled responses, by python-control's definitions;
 
 - :class:`SecondOrder`: m ẍ + b ẋ + k x = f — poles, ωn, ζ, kind, closed-form free and step
   responses, step-response characteristics, the closed loop under PD gains;
@@ -20,14 +30,46 @@ Only numpy is needed at run time. ::
 
 from __future__ import annotations
 
+from .._core import (
+    PD,
+    PID,
+    CartesianComputedTorque,
+    ComputedTorque,
+    Controller,
+    DCMotor,
+    Encoder,
+    Gear,
+    InverseJacobianControl,
+    PDGravity,
+    Potentiometer,
+    Sensor,
+    Tachometer,
+    TransposeJacobianControl,
+)
 from .gains import gains, resonance_limit, steady_state_error
 from .partition import Partitioned, Servo
 from .second_order import CRITICAL_RTOL, ResponseCoefficients, SecondOrder
 from .systems import CoupledSprings, MassSpringDamper, PendulumJoint, Simulation, TorsionalInertia
+from .metrics import step_info
+from .tasks import task_mask
 from .transfer import TransferFunction, group_roots
 
 __all__ = [
     "CRITICAL_RTOL",
+    "PD",
+    "PID",
+    "CartesianComputedTorque",
+    "ComputedTorque",
+    "Controller",
+    "DCMotor",
+    "Encoder",
+    "Gear",
+    "InverseJacobianControl",
+    "PDGravity",
+    "Potentiometer",
+    "Sensor",
+    "Tachometer",
+    "TransposeJacobianControl",
     "CoupledSprings",
     "MassSpringDamper",
     "Partitioned",
@@ -42,4 +84,6 @@ __all__ = [
     "group_roots",
     "resonance_limit",
     "steady_state_error",
+    "step_info",
+    "task_mask",
 ]

@@ -343,6 +343,10 @@ impl Controller for Pd {
     fn boxed_clone(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
     }
+
+    fn reads_tool_reference(&self) -> bool {
+        false
+    }
 }
 
 /// Joint-space PID control: τ = Kp e + Kv ė + Ki z with ż = e (Craig §9.7, eq. 9.49's
@@ -409,6 +413,10 @@ impl Controller for Pid {
 
     fn boxed_clone(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
+    }
+
+    fn reads_tool_reference(&self) -> bool {
+        false
     }
 }
 
@@ -483,6 +491,10 @@ impl Controller for PdGravity {
 
     fn boxed_clone(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
+    }
+
+    fn reads_tool_reference(&self) -> bool {
+        false
     }
 }
 
@@ -606,5 +618,9 @@ impl Controller for ComputedTorque {
 
     fn boxed_clone(&self) -> Box<dyn Controller> {
         Box::new(self.clone())
+    }
+
+    fn reads_tool_reference(&self) -> bool {
+        false
     }
 }

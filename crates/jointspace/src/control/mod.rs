@@ -98,4 +98,10 @@ pub trait Controller: Send {
     fn report(&self) -> Option<String> {
         None
     }
+
+    /// Whether the law reads the tool fields of [`Reference`] (pose, twist, acceleration);
+    /// a joint-space law says no, and the simulator then skips their forward kinematics.
+    fn reads_tool_reference(&self) -> bool {
+        true
+    }
 }

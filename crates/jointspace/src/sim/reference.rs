@@ -45,16 +45,20 @@ pub(crate) struct ReferenceEval {
     /// The previous q_d of a Cartesian reference: the next IK's seed.
     seed: Vec<f64>,
     mask: [bool; 6],
+    /// Whether the tool fields are wanted (the controller reads them); without, a joint
+    /// reference skips its forward kinematics.
+    tool: bool,
 }
 
 impl ReferenceEval {
     /// Buffers for `model`; checks the source's size. `q_seed` (length n) seeds the first IK of
-    /// a Cartesian path.
+    /// a Cartesian path; `tool` says whether the tool fields of a joint reference are wanted.
     pub(crate) fn new(
         model: &Model,
         source: &ReferenceSource,
         q_seed: &[f64],
         options: &SimOptions,
+        tool: bool,
     ) -> Result<Self> {
         let n = model.dof();
         match source {
@@ -83,6 +87,7 @@ impl ReferenceEval {
             ik,
             seed: q_seed.to_vec(),
             mask: options.ik.mask,
+            tool,
         })
     }
 
@@ -126,6 +131,9 @@ impl ReferenceEval {
 
     /// Pose, twist and acceleration of the tool from q_d, q̇_d, q̈_d.
     fn tool_from_joints(&mut self, model: &Model) -> Result<()> {
+        if !self.tool {
+            return Ok(());
+        }
         let r = &mut self.current;
         jacobian(
             model,

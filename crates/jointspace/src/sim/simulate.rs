@@ -413,7 +413,7 @@ impl<'a> Loop<'a> {
             .q0
             .as_ref()
             .map_or_else(|| vec![0.0; n], |q| q.as_slice().to_vec());
-        let reference = ReferenceEval::new(plant, source, &seed_q, options)?;
+        let reference = ReferenceEval::new(plant, source, &seed_q, options, controller.reads_tool_reference())?;
         let inductive = plant
             .joints()
             .iter()
@@ -514,6 +514,7 @@ impl<'a> Loop<'a> {
         self.derivative(t_end, &x, &mut dx)?;
         self.log_row(&mut log, t_end, &x)?;
         log.notes = self.saturations.notes(self.plant);
+        log.notes.extend(self.controller.report());
         Ok(log)
     }
 
