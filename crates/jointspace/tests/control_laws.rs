@@ -7,18 +7,23 @@
 mod common;
 use common::{Rng, random_dh_arm, random_q, random_tree};
 
-use jointspace::control::{ComputedTorque, Controller, JointGains, Pd, PdGravity, Pid, Reference};
+use jointspace::control::{
+    CartesianComputedTorque, CartesianGains, ComputedTorque, Controller, InverseJacobian, JointGains, Pd,
+    PdGravity, Pid, Reference, TransposeJacobian,
+};
 use jointspace::dynamics::cartesian::cartesian_dynamics_masked;
 use jointspace::dynamics::{
     DynamicsOptions, DynamicsWorkspace, ForwardMethod, cartesian_dynamics, forward_dynamics, gravity,
     inverse_dynamics, mass_matrix,
 };
-use jointspace::kinematics::{ReferenceFrame, jacobian};
-use jointspace::model::{DhConvention, Model, zoo};
+use jointspace::kinematics::{Difference, ReferenceFrame, forward_kinematics, jacobian, jacobian_numeric};
+use jointspace::model::{DhConvention, Drive, Joint, JointKind, Limits, Model, ModelBuilder, zoo};
 use jointspace::sim::integrator::Rk4;
-use jointspace::spatial::Pose;
+use jointspace::spatial::{Inertial, Pose, rot_x, rot_y, rotation_from_rotation_vector};
+use jointspace::statics::jacobian_transpose_torques;
 use jointspace::{Data, Error};
-use nalgebra::{DMatrix, DVector, Matrix2, Matrix6, Matrix6xX, Vector2, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix2, Matrix6, Matrix6xX, Translation3, Vector2, Vector3, Vector6};
+use std::f64::consts::FRAC_PI_2;
 
 /// Friction and rotor inertia on, as the plant of a simulation runs them.
 const PLANT: DynamicsOptions = DynamicsOptions {
@@ -664,4 +669,540 @@ fn cartesian_dynamics_on_too_many_rows_suggests_a_mask() {
     // The stretched arm is singular in x, y, ωz.
     let err = cartesian_dynamics_masked(&arm, &mut ws, &[0.3, 0.0, 0.0], &qd, XY_WZ, &options).unwrap_err();
     assert!(matches!(err, Error::Singular { .. }), "{err}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cartesian schemes (Craig Figs. 10.12–10.15)
+// ---------------------------------------------------------------------------------------------
+
+const XYZ: [bool; 6] = [true, true, true, false, false, false];
+
+fn tool_pose(model: &Model, q: &[f64]) -> Pose {
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, q).unwrap();
+    data.tool_pose
+}
+
+/// A Cartesian reference near the tool's pose at `q`: displaced by a known `dp` (m) and turned
+/// by a known rotation vector `w` (world axes), so the pose error is [dp; w] by construction;
+/// random twist and acceleration.
+fn cartesian_reference(rng: &mut Rng, model: &Model, q: &[f64]) -> (Reference, Vector6<f64>) {
+    let pose = tool_pose(model, q);
+    let (dp, w) = (rng.vector3(0.05), rng.vector3(0.1));
+    let desired = Pose::from_parts(
+        Translation3::from(pose.translation.vector + dp),
+        rotation_from_rotation_vector(&w) * pose.rotation,
+    );
+    let reference = Reference {
+        twist: Vector6::from_column_slice(&rng.vector(6, -0.5, 0.5)),
+        acceleration: Vector6::from_column_slice(&rng.vector(6, -1.0, 1.0)),
+        ..Reference::at_rest(q, desired)
+    };
+    (reference, Vector6::new(dp.x, dp.y, dp.z, w.x, w.y, w.z))
+}
+
+/// J q̇ by central differences of the forward kinematics (the numeric Jacobian).
+fn twist_numeric(model: &Model, q: &[f64], qd: &[f64]) -> Vector6<f64> {
+    let mut j = Matrix6xX::zeros(model.dof());
+    let mut data = Data::new(model);
+    jacobian_numeric(
+        model,
+        &mut data,
+        q,
+        ReferenceFrame::Aligned,
+        Difference::Central,
+        1e-6,
+        &mut j,
+    )
+    .unwrap();
+    j * DVector::from_column_slice(qd)
+}
+
+fn masked6(v: Vector6<f64>, mask: [bool; 6]) -> Vector6<f64> {
+    Vector6::from_fn(|k, _| if mask[k] { v[k] } else { 0.0 })
+}
+
+fn random_cartesian_gains(rng: &mut Rng, mask: [bool; 6]) -> CartesianGains {
+    let kp = Vector6::from_column_slice(&rng.vector(6, 10.0, 100.0));
+    let kv = Vector6::from_column_slice(&rng.vector(6, 2.0, 20.0));
+    CartesianGains::new(kp, kv).unwrap().with_mask(mask).unwrap()
+}
+
+#[test]
+fn transpose_jacobian_applies_the_statics_of_the_cartesian_force() {
+    // Craig Fig. 10.13: τ = Jᵀ F + Ĝ with F = Kp e_x + Kv ė_x; Jᵀ F by the statics module, e_x
+    // known by construction, ė_x from the numeric Jacobian.
+    let mut rng = Rng::new(1320);
+    let cases = vec![
+        (zoo::puma560().unwrap(), [true; 6]),
+        (random_arm(&mut rng, 7), [true; 6]),
+        (zoo::planar_3r(1.0, 1.0, 0.5).unwrap(), XY_WZ),
+        (zoo::stanford().unwrap(), XYZ),
+        (zoo::planar_2r(1.0, 1.0).unwrap(), [true; 6]), // more rows than joints: still defined
+    ];
+    for (arm, mask) in cases {
+        let n = arm.dof();
+        let gains = random_cartesian_gains(&mut rng, mask);
+        let mut law = TransposeJacobian::new(arm.clone(), gains).unwrap();
+        law.check(&arm).unwrap();
+        let mut ws = DynamicsWorkspace::new(&arm);
+        for _ in 0..4 {
+            let (q, qd) = (random_q(&mut rng, &arm), rng.vector(n, -1.0, 1.0));
+            let (reference, e) = cartesian_reference(&mut rng, &arm, &q);
+            let mut tau = vec![0.0; n];
+            law.torque(0.0, &q, &qd, &reference, &[], &mut tau, &mut [])
+                .unwrap();
+            let ed = reference.twist - twist_numeric(&arm, &q, &qd);
+            let f = masked6(gains.kp.component_mul(&e) + gains.kv.component_mul(&ed), mask);
+            let jt_f = jacobian_transpose_torques(
+                &arm,
+                &mut Data::new(&arm),
+                &q,
+                f.as_slice(),
+                ReferenceFrame::Aligned,
+            )
+            .unwrap();
+            let expected = jt_f + gravity(&arm, &mut ws, &q, None).unwrap();
+            assert!(
+                max_abs(&DVector::from_vec(tau), &expected) < 1e-6 * (1.0 + expected.amax()),
+                "{}",
+                arm.name()
+            );
+        }
+        assert_eq!(law.singularity().evaluations, 4);
+        assert_eq!(law.singularity().damped, 0);
+        assert!(law.report().unwrap().starts_with("transpose-jacobian"));
+    }
+}
+
+/// A strictly Cartesian arm: three prismatic joints along world x, y, z, a 2 kg box each, the
+/// tool at the last joint frame. Its aligned Jacobian is [I; 0].
+fn cartesian_ppp() -> Model {
+    let world = [
+        Pose::from_parts(Translation3::identity(), rot_y(FRAC_PI_2)), // z → x
+        Pose::from_parts(Translation3::identity(), rot_x(-FRAC_PI_2)), // z → y
+        Pose::identity(),
+    ];
+    let mut builder = ModelBuilder::new("ppp");
+    for i in 0..3usize {
+        let joint = Joint {
+            name: format!("d{}", i + 1),
+            kind: JointKind::Prismatic,
+            parent: i.checked_sub(1),
+            placement: if i == 0 {
+                world[0]
+            } else {
+                world[i - 1].inverse() * world[i]
+            },
+            link_frame: Pose::identity(),
+            limits: Limits::default(),
+            drive: Drive::default(),
+        };
+        builder = builder.joint(joint, Inertial::solid_box(2.0, 0.2, 0.2, 0.2));
+    }
+    builder.build().unwrap()
+}
+
+#[test]
+fn strictly_cartesian_arm_makes_the_inverse_and_transpose_schemes_agree() {
+    // Craig §10.7: for a strictly Cartesian manipulator Jᵀ = J⁻¹, so Figs. 10.12 and 10.13
+    // give the same torques with matching gains.
+    let arm = cartesian_ppp();
+    let mut rng = Rng::new(1321);
+    let q = rng.vector(3, -0.5, 0.5);
+    let j = aligned_jacobian(&arm, &q);
+    let mut identity = Matrix6xX::zeros(3);
+    identity.fixed_view_mut::<3, 3>(0, 0).fill_with_identity();
+    assert!((&j - identity).amax() < 1e-15, "{j}");
+    // Its Cartesian mass matrix on [x, y, z] is M itself.
+    let mut ws = DynamicsWorkspace::new(&arm);
+    let cd =
+        *cartesian_dynamics_masked(&arm, &mut ws, &q, &[0.0; 3], XYZ, &DynamicsOptions::default()).unwrap();
+    let m = mass_matrix(&arm, &mut ws, &q, false).unwrap().clone();
+    assert!((block(&cd.mx, XYZ) - m).amax() < 1e-12);
+    let gains = random_cartesian_gains(&mut rng, XYZ);
+    let servo = JointGains::new(&gains.kp.as_slice()[..3], &gains.kv.as_slice()[..3]).unwrap();
+    let mut inverse = InverseJacobian::new(arm.clone(), servo, XYZ).unwrap();
+    let mut transpose = TransposeJacobian::new(arm.clone(), gains).unwrap();
+    for _ in 0..5 {
+        let (q, qd) = (rng.vector(3, -0.5, 0.5), rng.vector(3, -1.0, 1.0));
+        let (reference, _) = cartesian_reference(&mut rng, &arm, &q);
+        let (mut a, mut b) = ([0.0; 3], [0.0; 3]);
+        inverse
+            .torque(0.0, &q, &qd, &reference, &[], &mut a, &mut [])
+            .unwrap();
+        transpose
+            .torque(0.0, &q, &qd, &reference, &[], &mut b, &mut [])
+            .unwrap();
+        assert!(
+            (0..3).all(|i| (a[i] - b[i]).abs() < 1e-12 * (1.0 + b[i].abs())),
+            "{a:?} {b:?}"
+        );
+        assert!(b[2].abs() > 1.0); // both carry Ĝ of the vertical joint
+    }
+}
+
+#[test]
+fn inverse_jacobian_maps_the_errors_through_the_pseudo_inverse() {
+    // Craig Fig. 10.12 with nalgebra's SVD pseudo-inverse as the reference: δθ = J_m⁺ e_x,
+    // δθ̇ = J_m⁺ ė_x, τ = Kp δθ + Kv δθ̇ + Ĝ; and J_m δθ = e_x when J_m has full row rank.
+    let mut rng = Rng::new(1322);
+    let cases = vec![
+        (zoo::puma560().unwrap(), [true; 6]),
+        (zoo::planar_2r(1.0, 0.7).unwrap(), XY),
+        (zoo::planar_3r(1.0, 1.0, 0.5).unwrap(), XY), // redundant: minimum norm
+        (zoo::iiwa14().unwrap(), [true; 6]),          // redundant
+        (random_arm(&mut rng, 7), XYZ),
+        (zoo::planar_2r(1.0, 0.7).unwrap(), XY_WZ), // more rows than joints: least squares
+    ];
+    for (arm, mask) in cases {
+        let n = arm.dof();
+        let servo = JointGains::new(&rng.vector(n, 10.0, 100.0), &rng.vector(n, 1.0, 10.0)).unwrap();
+        let mut law = InverseJacobian::new(arm.clone(), servo.clone(), mask).unwrap();
+        let mut ws = DynamicsWorkspace::new(&arm);
+        let mut checked = 0;
+        for _ in 0..8 {
+            let (q, qd) = (random_q(&mut rng, &arm), rng.vector(n, -1.0, 1.0));
+            let (reference, e) = cartesian_reference(&mut rng, &arm, &q);
+            let mut tau = vec![0.0; n];
+            let damped_before = law.singularity().damped;
+            law.torque(0.0, &q, &qd, &reference, &[], &mut tau, &mut [])
+                .unwrap();
+            if law.singularity().damped > damped_before {
+                continue; // near a singularity: damped on purpose, checked below
+            }
+            let jm = rows(&aligned_jacobian(&arm, &q), mask);
+            let pinv = jm.clone().pseudo_inverse(1e-12).unwrap();
+            let dtheta = &pinv * pick(&e, mask);
+            let ed = reference.twist - twist_numeric(&arm, &q, &qd);
+            let dtheta_dot = &pinv * pick(&ed, mask);
+            let scale = 1.0 + dtheta.amax();
+            assert!(
+                max_abs(&DVector::from_column_slice(law.joint_error()), &dtheta) < 1e-8 * scale,
+                "{}",
+                arm.name()
+            );
+            if jm.nrows() <= n {
+                assert!(
+                    max_abs(&(&jm * &dtheta), &pick(&e, mask)) < 1e-9,
+                    "{}",
+                    arm.name()
+                );
+            }
+            let g = gravity(&arm, &mut ws, &q, None).unwrap();
+            let expected = servo.kp.component_mul(&dtheta) + servo.kv.component_mul(&dtheta_dot) + g;
+            assert!(
+                max_abs(&DVector::from_vec(tau), &expected) < 1e-6 * (1.0 + expected.amax()),
+                "{}",
+                arm.name()
+            );
+            checked += 1;
+        }
+        assert!(checked >= 4, "{}: only {checked} regular samples", arm.name());
+    }
+}
+
+#[test]
+fn cartesian_computed_torque_with_the_exact_model_gives_the_servo_acceleration() {
+    // Craig Figs. 10.14/10.15: with the exact model, τ = Jᵀ(Mₓ F′ + Vₓ + Gₓ) makes the tool
+    // accelerate as J q̈ + J̇q̇ = F′ on the task rows. The plant is ABA with friction and rotors;
+    // J̇q̇ comes from differences of the Jacobian.
+    let mut rng = Rng::new(1323);
+    let cases = vec![
+        (zoo::puma560().unwrap(), [true; 6]),
+        (zoo::stanford().unwrap(), [true; 6]),
+        (zoo::iiwa14().unwrap(), [true; 6]), // redundant: null-space damping on
+        (random_arm(&mut rng, 7), XYZ),      // redundant, position only
+        (zoo::planar_2r(1.0, 0.7).unwrap(), XY), // square
+        (zoo::planar_3r(1.0, 1.0, 0.5).unwrap(), XY_WZ), // square
+        (zoo::planar_3r(1.0, 1.0, 0.5).unwrap(), XY), // redundant
+        (random_tree(&mut rng), XYZ),
+    ];
+    for (arm, mask) in cases {
+        let n = arm.dof();
+        let gains = random_cartesian_gains(&mut rng, mask);
+        let mut law = CartesianComputedTorque::new(arm.clone(), gains).unwrap();
+        law.check(&arm).unwrap();
+        assert!(law.null_damping() > 0.0);
+        let mut plant = DynamicsWorkspace::new(&arm);
+        let mut checked = 0;
+        for _ in 0..8 {
+            let (q, qd) = (random_q(&mut rng, &arm), rng.vector(n, -1.0, 1.0));
+            let (reference, e) = cartesian_reference(&mut rng, &arm, &q);
+            let mut tau = vec![0.0; n];
+            let damped_before = law.singularity().damped;
+            law.torque(0.0, &q, &qd, &reference, &[], &mut tau, &mut [])
+                .unwrap();
+            if law.singularity().damped > damped_before {
+                continue;
+            }
+            let qdd = forward_dynamics(&arm, &mut plant, &q, &qd, &tau, ForwardMethod::Aba, &PLANT)
+                .unwrap()
+                .clone();
+            let j = aligned_jacobian(&arm, &q);
+            let xdd = Vector6::from_column_slice((&j * qdd).as_slice()) + jdot_qd_numeric(&arm, &q, &qd);
+            let ed = reference.twist - twist_numeric(&arm, &q, &qd);
+            let servo = masked6(
+                reference.acceleration + gains.kv.component_mul(&ed) + gains.kp.component_mul(&e),
+                mask,
+            );
+            assert!((law.servo_acceleration() - servo).amax() < 1e-6 * (1.0 + servo.amax()));
+            let error = (masked6(xdd, mask) - servo).amax();
+            assert!(error < 1e-5 * (1.0 + servo.amax()), "{}: {error}", arm.name());
+            checked += 1;
+        }
+        assert!(checked >= 4, "{}: only {checked} regular samples", arm.name());
+    }
+}
+
+#[test]
+fn null_space_damping_leaves_the_task_alone_and_stops_the_self_motion() {
+    let arm = zoo::planar_3r(1.0, 1.0, 0.5).unwrap();
+    let n = 3;
+    let gains = CartesianGains::critical(6.0).unwrap().with_mask(XY).unwrap();
+    let k = 4.0;
+    let mut damped = CartesianComputedTorque::new(arm.clone(), gains)
+        .unwrap()
+        .with_null_damping(k)
+        .unwrap();
+    let mut free = CartesianComputedTorque::new(arm.clone(), gains)
+        .unwrap()
+        .with_null_damping(0.0)
+        .unwrap();
+    let mut rng = Rng::new(1324);
+    let mut ws = DynamicsWorkspace::new(&arm);
+    for _ in 0..5 {
+        let (q, qd) = (random_q(&mut rng, &arm), rng.vector(n, -1.0, 1.0));
+        let (reference, _) = cartesian_reference(&mut rng, &arm, &q);
+        let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
+        damped
+            .torque(0.0, &q, &qd, &reference, &[], &mut a, &mut [])
+            .unwrap();
+        free.torque(0.0, &q, &qd, &reference, &[], &mut b, &mut [])
+            .unwrap();
+        if damped.singularity().damped > 0 {
+            continue;
+        }
+        let tau_null = DVector::from_vec(a) - DVector::from_vec(b);
+        // −k (M − J_mᵀ Mₓ J_m) q̇ with M and Mₓ = (J_m M⁻¹ J_mᵀ)⁻¹ by nalgebra
+        let m = mass_matrix(&arm, &mut ws, &q, true).unwrap().clone();
+        let jm = rows(&aligned_jacobian(&arm, &q), XY);
+        let m_inv = m.clone().cholesky().unwrap().inverse();
+        let mx = (&jm * &m_inv * jm.transpose()).try_inverse().unwrap();
+        let qdv = DVector::from_vec(qd);
+        let expected = -(&m - jm.transpose() * &mx * &jm) * &qdv * k;
+        assert!(max_abs(&tau_null, &expected) < 1e-9 * (1.0 + expected.amax()));
+        assert!((&jm * &m_inv * &tau_null).amax() < 1e-9 * (1.0 + tau_null.amax())); // no task acceleration
+        assert!(qdv.dot(&tau_null) <= 1e-12); // it only dissipates
+    }
+    // Closed loop: hold the tool still while the arm starts in pure self-motion.
+    let q0 = [0.3, 1.1, -0.7];
+    let jm = rows(&aligned_jacobian(&arm, &q0), XY);
+    let (r0, r1): (Vector3<f64>, Vector3<f64>) = (
+        Vector3::new(jm[(0, 0)], jm[(0, 1)], jm[(0, 2)]),
+        Vector3::new(jm[(1, 0)], jm[(1, 1)], jm[(1, 2)]),
+    );
+    let qd0 = r0.cross(&r1).normalize() * 0.8; // J_m q̇₀ = 0
+    let reference = Reference::at_rest(&q0, tool_pose(&arm, &q0));
+    let run = |law: &mut CartesianComputedTorque| {
+        let mut x = [q0[0], q0[1], q0[2], qd0.x, qd0.y, qd0.z];
+        let mut rk4 = Rk4::new(6);
+        let mut plant = DynamicsWorkspace::new(&arm);
+        let h = 2e-3;
+        for step in 0..1000 {
+            rk4.step(
+                |t, s, ds| {
+                    let mut tau = [0.0; 3];
+                    law.torque(t, &s[..3], &s[3..], &reference, &[], &mut tau, &mut [])?;
+                    let qdd = forward_dynamics(
+                        &arm,
+                        &mut plant,
+                        &s[..3],
+                        &s[3..],
+                        &tau,
+                        ForwardMethod::Aba,
+                        &PLANT,
+                    )?;
+                    ds[..3].copy_from_slice(&s[3..]);
+                    ds[3..].copy_from_slice(qdd.as_slice());
+                    Ok(())
+                },
+                step as f64 * h,
+                &mut x,
+                h,
+            )
+            .unwrap();
+        }
+        let speed = Vector3::new(x[3], x[4], x[5]).norm();
+        let drift = (tool_pose(&arm, &x[..3]).translation.vector - reference.pose.translation.vector).norm();
+        (speed, drift)
+    };
+    let (speed_free, drift_free) = run(&mut free);
+    let (speed_damped, drift_damped) = run(&mut damped);
+    // Undamped the self-motion goes on; damped it dies out (e^{−kt} at most, t = 2 s).
+    assert!(speed_free > 0.2, "undamped self-motion speed {speed_free}");
+    assert!(speed_damped < 1e-2, "damped self-motion speed {speed_damped}");
+    assert!(
+        drift_free < 1e-3 && drift_damped < 1e-3,
+        "{drift_free} {drift_damped}"
+    );
+}
+
+#[test]
+fn near_a_singularity_the_torques_stay_finite_and_the_report_says_so() {
+    // The planar 2R arm stretched along x has lost the x direction (Craig §5.9). Ask for 5 cm
+    // along x there: undamped, the inverse-Jacobian torques grow as 1/σ_min; damped they stay
+    // bounded, and the report names the rows, the time and the damped count.
+    let arm = zoo::planar_2r(1.0, 1.0).unwrap();
+    let servo = JointGains::new(&[50.0, 50.0], &[5.0, 5.0]).unwrap();
+    let reference_at = |q: &[f64]| {
+        let pose = tool_pose(&arm, q);
+        let target = Pose::from_parts(
+            Translation3::from(pose.translation.vector + Vector3::x() * 0.05),
+            pose.rotation,
+        );
+        Reference::at_rest(q, target)
+    };
+    let near = [0.0, 1e-4];
+    let mut undamped = InverseJacobian::new(arm.clone(), servo.clone(), XY)
+        .unwrap()
+        .with_damping(0.0)
+        .unwrap();
+    let mut tau = [0.0; 2];
+    undamped
+        .torque(
+            0.0,
+            &near,
+            &[0.0; 2],
+            &reference_at(&near),
+            &[],
+            &mut tau,
+            &mut [],
+        )
+        .unwrap();
+    assert!(tau.iter().any(|t| t.abs() > 1e4), "undamped {tau:?}");
+    let mut law = InverseJacobian::new(arm.clone(), servo.clone(), XY).unwrap();
+    let mut cct = CartesianComputedTorque::new(
+        arm.clone(),
+        CartesianGains::critical(5.0).unwrap().with_mask(XY).unwrap(),
+    )
+    .unwrap();
+    let mut tjt = TransposeJacobian::new(
+        arm.clone(),
+        CartesianGains::critical(5.0).unwrap().with_mask(XY).unwrap(),
+    )
+    .unwrap();
+    for (k, q2) in [0.8, 1e-3, 1e-7, 0.0, 0.5].into_iter().enumerate() {
+        let q = [0.0, q2];
+        let t = 0.1 * k as f64;
+        let reference = reference_at(&q);
+        for law in [&mut law as &mut dyn Controller, &mut cct, &mut tjt] {
+            law.torque(t, &q, &[0.0; 2], &reference, &[], &mut tau, &mut [])
+                .unwrap();
+            assert!(
+                tau.iter().all(|t| t.is_finite() && t.abs() < 1e3),
+                "{} at q₂ = {q2}: {tau:?}",
+                law.name()
+            );
+        }
+    }
+    let report = law.singularity();
+    assert_eq!(report.evaluations, 5);
+    assert_eq!(report.damped, 3); // q₂ = 1e-3, 1e-7, 0
+    assert!(
+        report.min_ratio < 1e-12 && (report.t_at_min - 0.3).abs() < 1e-12,
+        "{report:?}"
+    );
+    let sentence = law.report().unwrap();
+    assert!(
+        sentence.contains("(x, y)")
+            && sentence.contains("t = 0.3000 s")
+            && sentence.contains("3 evaluations"),
+        "{sentence}"
+    );
+    assert!(
+        cct.report().unwrap().contains("damped"),
+        "{}",
+        cct.report().unwrap()
+    );
+    assert!(
+        tjt.report().unwrap().contains("needs no inverse"),
+        "{}",
+        tjt.report().unwrap()
+    );
+    // The Puma's wrist is singular at q = 0: all three schemes stay finite on all six rows.
+    let puma = zoo::puma560().unwrap();
+    let q = [0.0; 6];
+    let reference = Reference::at_rest(&q, tool_pose(&puma, &[0.1, -0.2, 0.1, 0.3, 0.2, 0.1]));
+    let gains = CartesianGains::critical(4.0).unwrap();
+    let mut laws: Vec<Box<dyn Controller>> = vec![
+        Box::new(
+            InverseJacobian::new(puma.clone(), JointGains::critical(6, 4.0).unwrap(), [true; 6]).unwrap(),
+        ),
+        Box::new(TransposeJacobian::new(puma.clone(), gains).unwrap()),
+        Box::new(CartesianComputedTorque::new(puma.clone(), gains).unwrap()),
+    ];
+    for law in laws.iter_mut() {
+        let mut tau = [0.0; 6];
+        law.torque(0.0, &q, &[0.1; 6], &reference, &[], &mut tau, &mut [])
+            .unwrap();
+        assert!(
+            tau.iter().all(|t| t.is_finite() && t.abs() < 1e4),
+            "{}: {tau:?}",
+            law.name()
+        );
+        assert!(law.report().unwrap().contains("σ_min/σ_max"));
+    }
+}
+
+#[test]
+fn cartesian_controllers_reject_what_they_cannot_do() {
+    let planar = zoo::planar_2r(1.0, 1.0).unwrap();
+    let err = CartesianComputedTorque::new(
+        planar.clone(),
+        CartesianGains::critical(5.0).unwrap().with_mask(XY_WZ).unwrap(),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("the arm has 2 joints; pass a mask with at most 2 task rows"),
+        "{err}"
+    );
+    let mut kp = Vector6::repeat(1.0);
+    kp[4] = -1.0;
+    let err = CartesianGains::new(kp, Vector6::zeros()).unwrap_err().to_string();
+    assert!(
+        err.contains("task row ωy") && err.contains("unstable gains"),
+        "{err}"
+    );
+    assert!(
+        CartesianGains::critical(1.0)
+            .unwrap()
+            .with_mask([false; 6])
+            .is_err()
+    );
+    assert!(CartesianGains::critical(1.0).unwrap().with_damping(1.5).is_err());
+    assert!(
+        CartesianGains::critical(1.0)
+            .unwrap()
+            .with_damping(f64::NAN)
+            .is_err()
+    );
+    let with_ki = JointGains::new(&[1.0; 2], &[1.0; 2])
+        .unwrap()
+        .with_integral(&[1.0; 2], &[1.0; 2])
+        .unwrap();
+    assert!(InverseJacobian::new(planar.clone(), with_ki, XY).is_err());
+    let mut law = TransposeJacobian::new(
+        planar.clone(),
+        CartesianGains::critical(1.0).unwrap().with_mask(XY).unwrap(),
+    )
+    .unwrap();
+    assert!(law.check(&zoo::puma560().unwrap()).is_err());
+    let mut reference = Reference::at_rest(&[0.0; 2], Pose::identity());
+    reference.twist[1] = f64::NAN;
+    let err = law
+        .torque(0.0, &[0.0; 2], &[0.0; 2], &reference, &[], &mut [0.0; 2], &mut [])
+        .unwrap_err();
+    assert!(matches!(err, Error::NonFinite { .. }), "{err}");
 }

@@ -15,7 +15,10 @@
 pub mod cartesian;
 pub mod joint;
 
-pub use cartesian::{CartesianComputedTorque, CartesianGains, InverseJacobian, TransposeJacobian};
+pub use cartesian::{
+    CartesianComputedTorque, CartesianGains, InverseJacobian, SingularityReport, TransposeJacobian,
+    pose_error,
+};
 pub use joint::{ComputedTorque, JointGains, Pd, PdGravity, Pid};
 
 use nalgebra::{DVector, Vector6};
