@@ -1206,3 +1206,102 @@ fn cartesian_controllers_reject_what_they_cannot_do() {
         .unwrap_err();
     assert!(matches!(err, Error::NonFinite { .. }), "{err}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// No allocation per torque call
+// ---------------------------------------------------------------------------------------------
+
+/// Counts the allocations of the current thread (tests run on several threads at once).
+struct CountingAllocator;
+
+thread_local! {
+    static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+unsafe impl std::alloc::GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        unsafe { std::alloc::System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+        unsafe { std::alloc::System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
+
+#[test]
+fn torque_calls_do_not_allocate() {
+    let puma = zoo::puma560().unwrap();
+    let iiwa = zoo::iiwa14().unwrap();
+    let gains = CartesianGains::critical(5.0).unwrap();
+    let pid_gains = JointGains::critical(6, 5.0)
+        .unwrap()
+        .with_integral(&[1.0; 6], &[0.1; 6])
+        .unwrap();
+    let laws: Vec<(Box<dyn Controller>, &Model)> = vec![
+        (
+            Box::new(Pd::new(JointGains::critical(6, 5.0).unwrap()).unwrap()),
+            &puma,
+        ),
+        (Box::new(Pid::new(pid_gains.clone()).unwrap()), &puma),
+        (
+            Box::new(PdGravity::new(puma.clone(), JointGains::critical(6, 5.0).unwrap()).unwrap()),
+            &puma,
+        ),
+        (
+            Box::new(ComputedTorque::new(puma.clone(), pid_gains).unwrap()),
+            &puma,
+        ),
+        (
+            Box::new(
+                InverseJacobian::new(puma.clone(), JointGains::critical(6, 5.0).unwrap(), [true; 6]).unwrap(),
+            ),
+            &puma,
+        ),
+        (
+            Box::new(TransposeJacobian::new(puma.clone(), gains).unwrap()),
+            &puma,
+        ),
+        (
+            Box::new(CartesianComputedTorque::new(puma.clone(), gains).unwrap()),
+            &puma,
+        ),
+        (
+            Box::new(CartesianComputedTorque::new(iiwa.clone(), gains).unwrap()),
+            &iiwa,
+        ), // null space
+    ];
+    // The counter sees an allocation of this thread.
+    let before = ALLOCATIONS.with(|c| c.get());
+    drop(std::hint::black_box(vec![0u8; 16]));
+    assert!(ALLOCATIONS.with(|c| c.get()) > before);
+    for (mut law, model) in laws {
+        let n = model.dof();
+        let q: Vec<f64> = (0..n).map(|i| 0.2 + 0.1 * i as f64).collect();
+        let (qd, z) = (vec![0.1; n], vec![0.01; law.state_len()]);
+        let reference = Reference::at_rest(&vec![0.3; n], tool_pose(model, &vec![0.3; n]));
+        let (mut tau, mut zdot) = (vec![0.0; n], vec![0.0; law.state_len()]);
+        law.torque(0.0, &q, &qd, &reference, &z, &mut tau, &mut zdot)
+            .unwrap(); // warm up
+        let before = ALLOCATIONS.with(|c| c.get());
+        for k in 0..10 {
+            law.torque(k as f64 * 1e-3, &q, &qd, &reference, &z, &mut tau, &mut zdot)
+                .unwrap();
+        }
+        let allocations = ALLOCATIONS.with(|c| c.get()) - before;
+        assert_eq!(
+            allocations,
+            0,
+            "{} allocated {allocations} times in 10 calls",
+            law.name()
+        );
+    }
+}
