@@ -20,7 +20,8 @@ use super::joint::{check_io, check_same_arm};
 use super::{Controller, JointGains, Reference};
 use crate::data::Data;
 use crate::dynamics::cartesian::{
-    TASK_ROW_NAMES, check_mask, masked_gram, rank_bound, row_names, singular_range, task_terms, zero_outside,
+    TASK_ROW_NAMES, check_mask, invert_masked, masked_gram, rank_bound, row_names, singular_range,
+    task_terms, zero_outside,
 };
 use crate::dynamics::{DynamicsOptions, DynamicsWorkspace, gravity};
 use crate::error::{Error, Result, check_finite};
@@ -67,8 +68,9 @@ pub fn pose_error(pose: &Pose, desired: &Pose) -> Vector6<f64> {
 /// Mₓ = (J_m M⁻¹ J_mᵀ + μ I)⁻¹ with μ = (λ² − ρ²) a₁ (a₁ the largest eigenvalue of
 /// J_m M⁻¹ J_mᵀ), switched by the same kinematic ratio ρ, not by the conditioning of
 /// J_m M⁻¹ J_mᵀ itself, which also reflects how unequal the link inertias are (a light wrist
-/// on a heavy arm) and would damp far from any singularity. λ = 0 turns damping off (the
-/// pseudo-inverse then drops only singular values below 1e-7 σ₁).
+/// on a heavy arm) and would damp far from any singularity. λ = 0 turns damping off: the plain
+/// inverse, or where that does not exist the pseudo-inverse, which drops singular values below
+/// 1e-7 σ₁.
 ///
 /// ```
 /// use jointspace::control::CartesianGains;
@@ -255,12 +257,19 @@ fn damped_inverse(
     lambda: f64,
     mask: [bool; 6],
 ) -> (Matrix6<f64>, bool) {
+    let damped = rho < lambda;
+    if !damped && rank == mask.iter().filter(|&&s| s).count() {
+        // Full row rank and well conditioned: the plain inverse by Cholesky (about 4 µs
+        // cheaper than the eigen-decomposition on a 6×6).
+        if let Some(inv) = invert_masked(gram, mask) {
+            return (inv, false);
+        }
+    }
     let eig = SymmetricEigen::new(*gram);
     let mut order = [0, 1, 2, 3, 4, 5];
     order.sort_by(|&a, &b| eig.eigenvalues[b].total_cmp(&eig.eigenvalues[a]));
     let value = |i: usize| eig.eigenvalues[order[i]].max(0.0);
     let e1 = value(0);
-    let damped = rho < lambda;
     let mu = if damped {
         (lambda * lambda - rho * rho) * e1
     } else {

@@ -2,7 +2,7 @@
 //! task rows or on the rows a mask selects (Khatib 1987's operational-space formulation for a
 //! task of fewer than six coordinates).
 
-use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, SymmetricEigen, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector3, Vector6};
 
 use super::crba::{crba, factor_mass_matrix, solve_factored};
 use super::rnea::newton_euler;
@@ -315,7 +315,7 @@ pub(crate) fn masked_gram(j: &Matrix6xX<f64>, mask: [bool; 6]) -> Matrix6<f64> {
 /// The largest singular value and the `rank`-th largest one (σ = √λ of the Gram matrix
 /// `gram` = J Jᵀ): the range of J's nonzero singular values when J has full rank `rank`.
 pub(crate) fn singular_range(gram: &Matrix6<f64>, rank: usize) -> (f64, f64) {
-    let mut eig: [f64; 6] = SymmetricEigen::new(*gram).eigenvalues.into();
+    let mut eig: [f64; 6] = gram.symmetric_eigenvalues().into();
     eig.sort_by(|a, b| b.total_cmp(a));
     let hi = eig[0].max(0.0).sqrt();
     let lo = eig[rank.clamp(1, 6) - 1].max(0.0).sqrt();
