@@ -1125,6 +1125,10 @@ fn near_a_singularity_the_torques_stay_finite_and_the_report_says_so() {
         "{}",
         cct.report().unwrap()
     );
+    // A clone for another run starts a fresh report; so does clear_report.
+    assert!(law.boxed_clone().report().is_none() && cct.boxed_clone().report().is_none());
+    law.clear_report();
+    assert!(law.report().is_none() && law.singularity().evaluations == 0);
     assert!(
         tjt.report().unwrap().contains("needs no inverse"),
         "{}",

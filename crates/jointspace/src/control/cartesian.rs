@@ -460,6 +460,11 @@ impl InverseJacobian {
     pub fn singularity(&self) -> &SingularityReport {
         &self.core.report
     }
+
+    /// Starts a new report (before another run).
+    pub fn clear_report(&mut self) {
+        self.core.report = SingularityReport::default();
+    }
 }
 
 impl Controller for InverseJacobian {
@@ -499,8 +504,11 @@ impl Controller for InverseJacobian {
         self.core.add_gravity(q, tau)
     }
 
+    /// A copy with its own scratch space and a fresh report.
     fn boxed_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
+        let mut copy = self.clone();
+        copy.core.report = SingularityReport::default();
+        Box::new(copy)
     }
 
     fn report(&self) -> Option<String> {
@@ -558,6 +566,11 @@ impl TransposeJacobian {
     pub fn singularity(&self) -> &SingularityReport {
         &self.core.report
     }
+
+    /// Starts a new report (before another run).
+    pub fn clear_report(&mut self) {
+        self.core.report = SingularityReport::default();
+    }
 }
 
 impl Controller for TransposeJacobian {
@@ -593,8 +606,11 @@ impl Controller for TransposeJacobian {
         self.core.add_gravity(q, tau)
     }
 
+    /// A copy with its own scratch space and a fresh report.
     fn boxed_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
+        let mut copy = self.clone();
+        copy.core.report = SingularityReport::default();
+        Box::new(copy)
     }
 
     fn report(&self) -> Option<String> {
@@ -715,6 +731,11 @@ impl CartesianComputedTorque {
     pub fn singularity(&self) -> &SingularityReport {
         &self.report
     }
+
+    /// Starts a new report (before another run).
+    pub fn clear_report(&mut self) {
+        self.report = SingularityReport::default();
+    }
 }
 
 impl Controller for CartesianComputedTorque {
@@ -770,8 +791,11 @@ impl Controller for CartesianComputedTorque {
         Ok(())
     }
 
+    /// A copy with its own scratch space and a fresh report.
     fn boxed_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
+        let mut copy = self.clone();
+        copy.report = SingularityReport::default();
+        Box::new(copy)
     }
 
     fn report(&self) -> Option<String> {
