@@ -259,19 +259,31 @@ class Robot(_core.Model):
         return self._mbcg(q)
 
     def cartesian_dynamics(
-        self, q: Any, qd: Any, *, gravity: Sequence[float] | None = None, armature: bool = False
+        self,
+        q: Any,
+        qd: Any,
+        *,
+        gravity: Sequence[float] | None = None,
+        armature: bool = False,
+        mask: Sequence[bool] | None = None,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Cartesian dynamics F = Mx xdd + Vx + Gx of the tool (Craig eq. 6.98-6.99).
 
         F = [f; n] and xdd = [a; alpha] in world axes at the tool origin (``frame="aligned"``),
-        so tau = J^T F. Returns ``(Mx, Vx, Gx)`` of shapes (6, 6), (6,), (6,) (batched with a
-        leading shape). For n = 6: Mx = J^-T M J^-1, Vx = J^-T (V - M J^-1 Jdot qd),
-        Gx = J^-T G; for n > 6 the dynamically consistent inverse replaces J^-1
-        (Mx = (J M^-1 J^T)^-1). Raises :class:`~jointspace.exceptions.SingularError` at a
-        singular Jacobian or for arms with fewer than six joints.
+        so tau = J^T F. ``mask``: the task rows [x, y, z, wx, wy, wz] (default all six; a planar
+        arm takes e.g. ``control.task_mask(robot)``). Returns ``(Mx, Vx, Gx)`` of shapes (m, m),
+        (m,), (m,) for m task rows (batched with a leading shape). With J the task rows of the
+        Jacobian: Mx = (J M^-1 J^T)^-1, Vx = Jbar^T V - Mx Jdot qd, Gx = Jbar^T G with the
+        dynamically consistent inverse Jbar = M^-1 J^T Mx (for a square J: Mx = J^-T M J^-1).
+        Raises :class:`~jointspace.exceptions.SingularError` at a singular task Jacobian, or
+        when the task has more rows than the arm has joints (the message names a mask that fits).
         """
         return self._cartesian_dynamics(
-            q, qd, gravity=None if gravity is None else tuple(float(v) for v in gravity), armature=armature
+            q,
+            qd,
+            gravity=None if gravity is None else tuple(float(v) for v in gravity),
+            armature=armature,
+            mask=None if mask is None else [bool(m) for m in mask],
         )
 
     def with_drives(self, drives: Sequence[tuple[Any, Any]]) -> Robot:

@@ -3,8 +3,13 @@
 
 use std::sync::{Arc, Mutex, MutexGuard};
 
-use jointspace::control::{ComputedTorque, Controller, JointGains, Pd, PdGravity, Pid, Reference};
+use jointspace::control::cartesian::DEFAULT_DAMPING;
+use jointspace::control::{
+    CartesianComputedTorque, CartesianGains, ComputedTorque, Controller, InverseJacobian, JointGains, Pd, PdGravity,
+    Pid, Reference, TransposeJacobian,
+};
 use jointspace::{Error, Model};
+use nalgebra::Vector6;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::PyClassInitializer;
 use pyo3::prelude::*;
@@ -171,6 +176,114 @@ impl PyComputedTorque {
     }
 }
 
+/// Six task-row gains (rows [x, y, z, ωx, ωy, ωz]), a scalar broadcast.
+fn task_gains(kp: &Bound<'_, PyAny>, kv: &Bound<'_, PyAny>) -> PyResult<(Vector6<f64>, Vector6<f64>)> {
+    let row = |v: &Bound<'_, PyAny>, name: &str| per_joint(v, 6, name).map(|g| Vector6::from_column_slice(&g));
+    Ok((row(kp, "kp")?, row(kv, "kv")?))
+}
+
+/// The task mask given, or all six rows.
+fn mask_or_all(mask: Option<[bool; 6]>) -> [bool; 6] {
+    mask.unwrap_or([true; 6])
+}
+
+/// Cartesian gains with their mask and damping.
+fn cartesian_gains(
+    kp: &Bound<'_, PyAny>,
+    kv: &Bound<'_, PyAny>,
+    mask: Option<[bool; 6]>,
+    damping: f64,
+) -> PyResult<CartesianGains> {
+    let (kp, kv) = task_gains(kp, kv)?;
+    CartesianGains::new(kp, kv)
+        .and_then(|g| g.with_mask(mask_or_all(mask)))
+        .and_then(|g| g.with_damping(damping))
+        .py()
+}
+
+/// Craig Fig. 10.12: the Cartesian error δx through the (damped) inverse Jacobian into joint
+/// servos, τ = Kp J⁺δx + Kv J⁺δẋ (+ Ĝ).
+#[pyclass(extends = PyController, frozen, name = "InverseJacobianControl", module = "jointspace._core")]
+pub struct PyInverseJacobian;
+
+#[pymethods]
+impl PyInverseJacobian {
+    /// Joint-servo gains `kp`, `kv` (a number or one per joint); `mask`: the task rows;
+    /// `damping` λ of the inverse near a singularity; `gravity`: add Ĝ(q) of `robot`.
+    #[new]
+    #[pyo3(signature = (robot, kp, kv, *, mask = None, damping = DEFAULT_DAMPING, gravity = true))]
+    fn new(
+        robot: PyRef<'_, PyModel>,
+        kp: &Bound<'_, PyAny>,
+        kv: &Bound<'_, PyAny>,
+        mask: Option<[bool; 6]>,
+        damping: f64,
+        gravity: bool,
+    ) -> PyResult<PyClassInitializer<Self>> {
+        let servo = gains(robot.model.dof(), kp, kv, None)?;
+        let law = InverseJacobian::new(own_model(&robot), servo, mask_or_all(mask))
+            .and_then(|l| l.with_damping(damping))
+            .py()?
+            .with_gravity_compensation(gravity);
+        Ok(PyClassInitializer::from(PyController::new(law)).add_subclass(PyInverseJacobian))
+    }
+}
+
+/// Craig Fig. 10.13: τ = Jᵀ F with F = Kp δx + Kv δẋ (+ Ĝ); no inverse, so it works at a
+/// singular Jacobian.
+#[pyclass(extends = PyController, frozen, name = "TransposeJacobianControl", module = "jointspace._core")]
+pub struct PyTransposeJacobian;
+
+#[pymethods]
+impl PyTransposeJacobian {
+    /// Cartesian gains `kp`, `kv` (N/m and N·m/rad; a number or six); `mask`: the task rows;
+    /// `gravity`: add Ĝ(q) of `robot`.
+    #[new]
+    #[pyo3(signature = (robot, kp, kv, *, mask = None, gravity = true))]
+    fn new(
+        robot: PyRef<'_, PyModel>,
+        kp: &Bound<'_, PyAny>,
+        kv: &Bound<'_, PyAny>,
+        mask: Option<[bool; 6]>,
+        gravity: bool,
+    ) -> PyResult<PyClassInitializer<Self>> {
+        let g = cartesian_gains(kp, kv, mask, DEFAULT_DAMPING)?;
+        let law = TransposeJacobian::new(own_model(&robot), g)
+            .py()?
+            .with_gravity_compensation(gravity);
+        Ok(PyClassInitializer::from(PyController::new(law)).add_subclass(PyTransposeJacobian))
+    }
+}
+
+/// Craig Figs. 10.14–10.15: F = Mₓ(ẍ_d + Kv δẋ + Kp δx) + Vₓ + Gₓ, τ = Jᵀ F; the error of each
+/// task row obeys ë + kv ė + kp e = 0 with the exact model.
+#[pyclass(extends = PyController, frozen, name = "CartesianComputedTorque", module = "jointspace._core")]
+pub struct PyCartesianComputedTorque;
+
+#[pymethods]
+impl PyCartesianComputedTorque {
+    /// Servo gains `kp`, `kv` per task row (a number or six, per unit mass); `mask`: the task
+    /// rows; `damping` λ near a singularity; `null_damping` (1/s) of a redundant arm's
+    /// self-motion (default the mean task kv).
+    #[new]
+    #[pyo3(signature = (robot, kp, kv, *, mask = None, damping = DEFAULT_DAMPING, null_damping = None))]
+    fn new(
+        robot: PyRef<'_, PyModel>,
+        kp: &Bound<'_, PyAny>,
+        kv: &Bound<'_, PyAny>,
+        mask: Option<[bool; 6]>,
+        damping: f64,
+        null_damping: Option<f64>,
+    ) -> PyResult<PyClassInitializer<Self>> {
+        let g = cartesian_gains(kp, kv, mask, damping)?;
+        let mut law = CartesianComputedTorque::new(own_model(&robot), g).py()?;
+        if let Some(k) = null_damping {
+            law = law.with_null_damping(k).py()?;
+        }
+        Ok(PyClassInitializer::from(PyController::new(law)).add_subclass(PyCartesianComputedTorque))
+    }
+}
+
 /// A Python object with `torque(t, q, qd, ref) -> tau` as a controller (slow: a Python call
 /// per evaluation, with the GIL held for the whole run).
 pub struct PythonController {
@@ -268,5 +381,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPid>()?;
     m.add_class::<PyPdGravity>()?;
     m.add_class::<PyComputedTorque>()?;
+    m.add_class::<PyInverseJacobian>()?;
+    m.add_class::<PyTransposeJacobian>()?;
+    m.add_class::<PyCartesianComputedTorque>()?;
     Ok(())
 }

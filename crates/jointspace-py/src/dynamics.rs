@@ -1,6 +1,7 @@
 //! Dynamics for Python: inverse and forward dynamics, M, V, G, C, the M-B-C-G form, friction,
 //! energies, Cartesian dynamics and holding torques. All batched over `(..., n)`.
 
+use jointspace::dynamics::cartesian::ALL_ROWS;
 use jointspace::dynamics::{self, DynamicsOptions, ForwardMethod};
 use nalgebra::{DMatrix, Vector3, Vector6};
 use numpy::PyArrayDyn;
@@ -301,28 +302,35 @@ impl PyModel {
         )
     }
 
-    /// (Mx, Vx, Gx) of the tool at (q, qd), world axes at the tool: shapes (6, 6), (6,), (6,),
-    /// each with the leading batch shape of q.
-    #[pyo3(signature = (q, qd, *, gravity = None, armature = false))]
+    /// (Mx, Vx, Gx) of the tool at (q, qd), world axes at the tool, on the task rows of `mask`
+    /// ([x, y, z, ωx, ωy, ωz], default all six): shapes (m, m), (m,), (m,) for m rows, each with
+    /// the leading batch shape of q.
+    #[pyo3(signature = (q, qd, *, gravity = None, armature = false, mask = None))]
     fn _cartesian_dynamics<'py>(
         slf: &Bound<'py, Self>,
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
         gravity: Option<[f64; 3]>,
         armature: bool,
+        mask: Option<[bool; 6]>,
     ) -> PyResult<(Array<'py>, Array<'py>, Array<'py>)> {
         let n = slf.borrow().model.dof();
         let opts = options(gravity, None, false, armature);
-        let tails: [&[usize]; 3] = [&[6, 6], &[6], &[6]];
-        let parts = map_rows_split(slf, &[(q, "q", n), (qd, "qd", n)], &tails, |m, w, x, out| {
-            let cd = dynamics::cartesian_dynamics(m, &mut w.dynamics, x[0], x[1], &opts)?;
-            for (r, row) in out[..36].chunks_exact_mut(6).enumerate() {
-                for (c, o) in row.iter_mut().enumerate() {
-                    *o = cd.mx[(r, c)];
+        let mask = mask.unwrap_or(ALL_ROWS);
+        let rows: Vec<usize> = (0..6).filter(|&r| mask[r]).collect();
+        let m = rows.len();
+        let tails: [&[usize]; 3] = [&[m, m], &[m], &[m]];
+        let parts = map_rows_split(slf, &[(q, "q", n), (qd, "qd", n)], &tails, |model, w, x, out| {
+            let cd = dynamics::cartesian_dynamics_masked(model, &mut w.dynamics, x[0], x[1], mask, &opts)?;
+            let (mx, rest) = out.split_at_mut(m * m);
+            let (vx, gx) = rest.split_at_mut(m);
+            for (i, &r) in rows.iter().enumerate() {
+                for (j, &c) in rows.iter().enumerate() {
+                    mx[i * m + j] = cd.mx[(r, c)];
                 }
+                vx[i] = cd.vx[r];
+                gx[i] = cd.gx[r];
             }
-            out[36..42].copy_from_slice(cd.vx.as_slice());
-            out[42..48].copy_from_slice(cd.gx.as_slice());
             Ok(())
         })?;
         let [mx, vx, gx] = results(parts)?;

@@ -43,7 +43,7 @@ pub mod rnea;
 pub mod workspace;
 
 pub use aba::{ForwardMethod, forward_dynamics};
-pub use cartesian::{CartesianDynamics, cartesian_dynamics};
+pub use cartesian::{CartesianDynamics, cartesian_dynamics, cartesian_dynamics_masked};
 pub use coriolis::{MbcgTerms, coriolis_matrix, gravity, mbcg, pair_index, velocity_torques};
 pub use crba::mass_matrix;
 pub use friction::friction;
