@@ -38,7 +38,7 @@ try:
 except ImportError:  # pragma: no cover
     pin = None
 try:
-    import pydrake  # noqa: F401
+    import pydrake
 except ImportError:  # pragma: no cover
     pydrake = None
 
@@ -63,7 +63,9 @@ def jointspace_rates(robot, reference, q0, tf, steps):
     law = control.ComputedTorque(robot, kp, kv)
 
     def run(log_every=1):
-        return lambda: sim.simulate(robot, law, reference, tf, dt=DT, control_dt=DT, q0=q0, log_every=log_every)
+        return lambda: sim.simulate(
+            robot, law, reference, tf, dt=DT, control_dt=DT, q0=q0, log_every=log_every
+        )
 
     rates = {
         "jointspace simulate (log every step)": steps / best(run(1)),

@@ -33,7 +33,9 @@ def schemes(robot: js.Robot, q0: np.ndarray) -> dict[str, object]:
     scale = np.diag(robot.mass_matrix(q0, armature=True))
     return {
         "inverse": control.InverseJacobianControl(robot, kp * scale, kv * scale),
-        "transpose": control.TransposeJacobianControl(robot, [400.0] * 3 + [0.5] * 3, [80.0] * 3 + [0.02] * 3),
+        "transpose": control.TransposeJacobianControl(
+            robot, [400.0] * 3 + [0.5] * 3, [80.0] * 3 + [0.02] * 3
+        ),
         "model-based": control.CartesianComputedTorque(robot, kp, kv),
     }
 

@@ -28,7 +28,9 @@ def slider(mass: float = 2.0) -> js.Robot:
     """A 1-DoF mass on a horizontal prismatic joint (its axis the world x axis): no gravity
     acts along it, so it is the course's m ẍ = f."""
     base = np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, 0.0], [-1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
-    rows = [dict(a=0.0, alpha=0.0, d=0.0, theta=0.0, joint="prismatic", m=mass, r=[0, 0, 0], I=np.eye(3) * 0.01)]
+    rows = [
+        dict(a=0.0, alpha=0.0, d=0.0, theta=0.0, joint="prismatic", m=mass, r=[0, 0, 0], I=np.eye(3) * 0.01)
+    ]
     return js.Robot.from_dh(rows, base=base, name="slider")
 
 
@@ -68,7 +70,12 @@ def test_pd_steady_state_error_is_the_disturbance_over_kp() -> None:
     robot = slider(2.0)
     kp, kv, f = 400.0, 40.0, 3.0
     result = sim.simulate(
-        robot, control.PD(robot, kp, kv), np.zeros(1), 4.0, q0=[0.0], disturbances=[sim.Disturbance.torque([f])]
+        robot,
+        control.PD(robot, kp, kv),
+        np.zeros(1),
+        4.0,
+        q0=[0.0],
+        disturbances=[sim.Disturbance.torque([f])],
     )
     assert -result.error[-1, 0] == pytest.approx(control.steady_state_error(kp, f), rel=1e-2)
     with_integral = sim.simulate(
@@ -126,6 +133,7 @@ def test_the_log_has_the_documented_shapes_and_meanings(puma) -> None:
 def test_a_passive_arm_keeps_its_energy(puma, bare_puma) -> None:
     qn = puma.configuration("qn")
     puma = bare_puma
+
     class Zero:
         def torque(self, t, q, qd, ref):
             return np.zeros(6)
@@ -204,7 +212,7 @@ def test_bad_input_gets_a_clear_error(puma, kwargs, error, match) -> None:
 def test_unstable_gains_are_refused(puma) -> None:
     with pytest.raises(JointspaceError, match="joint 2"):
         control.PD(puma, [100, -1, 100, 100, 100, 100], 10.0)
-    with pytest.raises(JointspaceError, match="Hurwitz|kv.kp|kp.kv"):
+    with pytest.raises(JointspaceError, match=r"Hurwitz|kv.kp|kp.kv"):
         control.ComputedTorque(puma, 100.0, 1.0, ki=1000.0)
 
 

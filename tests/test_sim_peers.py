@@ -46,7 +46,9 @@ def pinocchio_closed_loop(model, reference, q0, kp, kv, t_eval):
 
     x0 = np.concatenate([q0, np.zeros(n)])
     span = (t_eval[0], t_eval[-1])
-    solution = integrate.solve_ivp(derivative, span, x0, t_eval=t_eval, rtol=1e-11, atol=1e-12, method="DOP853")
+    solution = integrate.solve_ivp(
+        derivative, span, x0, t_eval=t_eval, rtol=1e-11, atol=1e-12, method="DOP853"
+    )
     assert solution.success, solution.message
     return solution.y[:n].T
 

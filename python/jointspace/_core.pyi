@@ -16,12 +16,26 @@ from typing_extensions import Self, disjoint_base, final
 __all__ = [
     "ANGLE_SEQUENCES",
     "GIMBAL_LOCK_TOL",
+    "PD",
+    "PID",
     "SPATIAL_INPUT_TOL",
+    "CartesianComputedTorque",
     "CartesianPath",
+    "ComputedTorque",
+    "Controller",
+    "DCMotor",
+    "Encoder",
+    "Gear",
     "IKSolution",
     "IKSolutions",
+    "InverseJacobianControl",
     "JointTrajectory",
     "Model",
+    "PDGravity",
+    "Potentiometer",
+    "Sensor",
+    "Tachometer",
+    "TransposeJacobianControl",
     "__version__",
     "axis_angle_to_rotation",
     "change_jacobian_frame",
@@ -44,6 +58,8 @@ __all__ = [
     "rot_axis",
     "rotation_to_axis_angle",
     "rotation_to_euler",
+    "simulate",
+    "simulate_batch",
     "skew",
     "traj_cartesian_line",
     "traj_cartesian_via",
@@ -206,8 +222,20 @@ class Model:
         self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, gravity: Sequence[float] | None = None
     ) -> _F64: ...
     def _cartesian_dynamics(
-        self, q: ArrayLike, qd: ArrayLike, *, gravity: Sequence[float] | None = None, armature: bool = False
+        self,
+        q: ArrayLike,
+        qd: ArrayLike,
+        *,
+        gravity: Sequence[float] | None = None,
+        armature: bool = False,
+        mask: Sequence[bool] | None = None,
     ) -> tuple[_F64, _F64, _F64]: ...
+    # --- drives and model variants (Craig §9.9) ---
+    def _with_drives(self, drives: Sequence[tuple[DCMotor, float]]) -> Model: ...
+    def _with_payload(
+        self, mass: float, com: tuple[float, float, float], inertia: Sequence[Sequence[float]]
+    ) -> Model: ...
+    def _with_scaled_masses(self, factors: Sequence[float]) -> Model: ...
     def static_torques(
         self, q: ArrayLike, wrench: ArrayLike, *, gravity: Sequence[float] | None = None
     ) -> _F64: ...
@@ -431,3 +459,154 @@ def transform_points(t: ArrayLike, p: ArrayLike) -> _F64: ...
 def transform_vectors(t: ArrayLike, v: ArrayLike) -> _F64: ...
 def skew(k: ArrayLike) -> _F64: ...
 def vee(s: ArrayLike) -> _F64: ...
+
+# --- control laws (Craig ch. 9-10) ---
+@disjoint_base
+class Controller:
+    @property
+    def name(self) -> str: ...
+
+@final
+class PD(Controller):
+    def __new__(cls, robot: Model, kp: float | Sequence[float], kv: float | Sequence[float]) -> Self: ...
+
+@final
+class PID(Controller):
+    def __new__(
+        cls,
+        robot: Model,
+        kp: float | Sequence[float],
+        kv: float | Sequence[float],
+        ki: float | Sequence[float],
+        integral_limit: float | Sequence[float] | None = None,
+    ) -> Self: ...
+
+@final
+class PDGravity(Controller):
+    def __new__(cls, robot: Model, kp: float | Sequence[float], kv: float | Sequence[float]) -> Self: ...
+
+@final
+class ComputedTorque(Controller):
+    def __new__(
+        cls,
+        robot: Model,
+        kp: float | Sequence[float],
+        kv: float | Sequence[float],
+        ki: float | Sequence[float] | None = None,
+        integral_limit: float | Sequence[float] | None = None,
+    ) -> Self: ...
+
+@final
+class InverseJacobianControl(Controller):
+    def __new__(
+        cls,
+        robot: Model,
+        kp: float | Sequence[float],
+        kv: float | Sequence[float],
+        *,
+        mask: Sequence[bool] | None = None,
+        damping: float = ...,
+        gravity: bool = True,
+    ) -> Self: ...
+
+@final
+class TransposeJacobianControl(Controller):
+    def __new__(
+        cls,
+        robot: Model,
+        kp: float | Sequence[float],
+        kv: float | Sequence[float],
+        *,
+        mask: Sequence[bool] | None = None,
+        gravity: bool = True,
+    ) -> Self: ...
+
+@final
+class CartesianComputedTorque(Controller):
+    def __new__(
+        cls,
+        robot: Model,
+        kp: float | Sequence[float],
+        kv: float | Sequence[float],
+        *,
+        mask: Sequence[bool] | None = None,
+        damping: float = ...,
+        null_damping: float | None = None,
+    ) -> Self: ...
+
+# --- drives and sensors (Craig §9.9, ch. 10) ---
+@final
+class DCMotor:
+    def __new__(
+        cls,
+        km: float,
+        ke: float,
+        ra: float,
+        la: float = 0.0,
+        rotor_inertia: float = 0.0,
+        rotor_damping: float = 0.0,
+        v_max: float = ...,
+        i_max: float = ...,
+        current_loop_bandwidth: float = 2000.0,
+    ) -> Self: ...
+    @property
+    def km(self) -> float: ...
+    @property
+    def ke(self) -> float: ...
+    @property
+    def ra(self) -> float: ...
+    @property
+    def la(self) -> float: ...
+    @property
+    def rotor_inertia(self) -> float: ...
+    @property
+    def rotor_damping(self) -> float: ...
+    @property
+    def v_max(self) -> float: ...
+    @property
+    def i_max(self) -> float: ...
+    @property
+    def current_loop_bandwidth(self) -> float: ...
+    def no_load_speed(self, v: float) -> float: ...
+    def stall_torque(self, v: float) -> float: ...
+
+@final
+class Gear:
+    def __new__(cls, ratio: float) -> Self: ...
+    @property
+    def ratio(self) -> float: ...
+    def effective_inertia(self, load_inertia: float, rotor_inertia: float) -> float: ...
+    def effective_damping(self, load_damping: float, rotor_damping: float) -> float: ...
+    def motor_side_inertia(self, load_inertia: float, rotor_inertia: float) -> float: ...
+    def motor_side_damping(self, load_damping: float, rotor_damping: float) -> float: ...
+
+@disjoint_base
+class Sensor: ...
+
+@final
+class Encoder(Sensor):
+    def __new__(cls, counts_per_rev: int, side: str = "motor") -> Self: ...
+
+@final
+class Potentiometer(Sensor):
+    def __new__(
+        cls, range: tuple[float, float], volts: float = 5.0, adc_bits: int = 12, noise: float = 0.0
+    ) -> Self: ...
+
+@final
+class Tachometer(Sensor):
+    def __new__(cls, noise: float = 0.0) -> Self: ...
+
+# --- closed-loop simulation ---
+def simulate(
+    model: Model,
+    controller: Any,
+    reference: Any,
+    q0: Sequence[float] | None,
+    qd0: Sequence[float] | None,
+    options: Mapping[str, Any],
+) -> dict[str, Any]: ...
+def simulate_batch(
+    cases: Sequence[tuple[Model, Any, Any, Sequence[float] | None, Sequence[float] | None]],
+    options: Mapping[str, Any],
+) -> list[dict[str, Any]]: ...

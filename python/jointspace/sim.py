@@ -98,7 +98,9 @@ class SimResult:
 
     @classmethod
     def _from_core(cls, log: dict[str, Any], joint_names: list[str], title: str) -> SimResult:
-        arrays = {name: np.asarray(log[name]) for name in ("t", "q", "qd", "qdd", "tau", "current", "voltage")}
+        arrays = {
+            name: np.asarray(log[name]) for name in ("t", "q", "qd", "qdd", "tau", "current", "voltage")
+        }
         return cls(
             **arrays,
             x=np.asarray(log["pose"]).reshape(-1, 4, 4),

@@ -5,8 +5,8 @@ use std::sync::{Arc, Mutex, MutexGuard};
 
 use jointspace::control::cartesian::DEFAULT_DAMPING;
 use jointspace::control::{
-    CartesianComputedTorque, CartesianGains, ComputedTorque, Controller, InverseJacobian, JointGains, Pd, PdGravity,
-    Pid, Reference, TransposeJacobian,
+    CartesianComputedTorque, CartesianGains, ComputedTorque, Controller, InverseJacobian, JointGains, Pd,
+    PdGravity, Pid, Reference, TransposeJacobian,
 };
 use jointspace::{Error, Model};
 use nalgebra::Vector6;
@@ -107,7 +107,11 @@ pub struct PyPd;
 impl PyPd {
     /// PD for `robot`'s joints; `kp` (1/s²·…), `kv`: a number or one per joint.
     #[new]
-    fn new(robot: PyRef<'_, PyModel>, kp: &Bound<'_, PyAny>, kv: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<Self>> {
+    fn new(
+        robot: PyRef<'_, PyModel>,
+        kp: &Bound<'_, PyAny>,
+        kv: &Bound<'_, PyAny>,
+    ) -> PyResult<PyClassInitializer<Self>> {
         let law = Pd::new(gains(robot.model.dof(), kp, kv, None)?).py()?;
         Ok(PyClassInitializer::from(PyController::new(law)).add_subclass(PyPd))
     }
@@ -144,7 +148,11 @@ impl PyPdGravity {
     /// PD plus the gravity torques of `robot` (the controller's model, which may differ from
     /// the plant).
     #[new]
-    fn new(robot: PyRef<'_, PyModel>, kp: &Bound<'_, PyAny>, kv: &Bound<'_, PyAny>) -> PyResult<PyClassInitializer<Self>> {
+    fn new(
+        robot: PyRef<'_, PyModel>,
+        kp: &Bound<'_, PyAny>,
+        kv: &Bound<'_, PyAny>,
+    ) -> PyResult<PyClassInitializer<Self>> {
         let g = gains(robot.model.dof(), kp, kv, None)?;
         let law = PdGravity::new(own_model(&robot), g).py()?;
         Ok(PyClassInitializer::from(PyController::new(law)).add_subclass(PyPdGravity))
@@ -178,7 +186,8 @@ impl PyComputedTorque {
 
 /// Six task-row gains (rows [x, y, z, ωx, ωy, ωz]), a scalar broadcast.
 fn task_gains(kp: &Bound<'_, PyAny>, kv: &Bound<'_, PyAny>) -> PyResult<(Vector6<f64>, Vector6<f64>)> {
-    let row = |v: &Bound<'_, PyAny>, name: &str| per_joint(v, 6, name).map(|g| Vector6::from_column_slice(&g));
+    let row =
+        |v: &Bound<'_, PyAny>, name: &str| per_joint(v, 6, name).map(|g| Vector6::from_column_slice(&g));
     Ok((row(kp, "kp")?, row(kv, "kv")?))
 }
 
@@ -309,7 +318,15 @@ impl PythonController {
         })
     }
 
-    fn call(&self, py: Python<'_>, t: f64, q: &[f64], qd: &[f64], r: &Reference, tau: &mut [f64]) -> PyResult<()> {
+    fn call(
+        &self,
+        py: Python<'_>,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        r: &Reference,
+        tau: &mut [f64],
+    ) -> PyResult<()> {
         let reference = PyDict::new(py);
         reference.set_item("q", PyArray1::from_slice(py, r.q.as_slice()))?;
         reference.set_item("qd", PyArray1::from_slice(py, r.qd.as_slice()))?;
@@ -318,13 +335,24 @@ impl PythonController {
         write_pose(&r.pose, unsafe { pose.as_slice_mut()? });
         reference.set_item("pose", pose)?;
         reference.set_item("twist", PyArray1::from_slice(py, r.twist.as_slice()))?;
-        reference.set_item("acceleration", PyArray1::from_slice(py, r.acceleration.as_slice()))?;
+        reference.set_item(
+            "acceleration",
+            PyArray1::from_slice(py, r.acceleration.as_slice()),
+        )?;
         let out = self.object.bind(py).call_method1(
             "torque",
-            (t, PyArray1::from_slice(py, q), PyArray1::from_slice(py, qd), reference),
+            (
+                t,
+                PyArray1::from_slice(py, q),
+                PyArray1::from_slice(py, qd),
+                reference,
+            ),
         )?;
         let values: Vec<f64> = out.extract().map_err(|_| {
-            pyo3::exceptions::PyTypeError::new_err(format!("controller.torque must return {} numbers", self.n))
+            pyo3::exceptions::PyTypeError::new_err(format!(
+                "controller.torque must return {} numbers",
+                self.n
+            ))
         })?;
         if values.len() != self.n {
             return Err(Error::dimension("controller.torque(...)", values.len(), self.n)).py();

@@ -172,7 +172,11 @@ impl PySensor {
     fn __repr__(&self) -> String {
         match self.sensor {
             Sensor::Encoder { counts_per_rev, side } => {
-                let side = if side == EncoderSide::Motor { "motor" } else { "joint" };
+                let side = if side == EncoderSide::Motor {
+                    "motor"
+                } else {
+                    "joint"
+                };
                 format!("Encoder(counts_per_rev={counts_per_rev}, side={side:?})")
             }
             Sensor::Potentiometer {
@@ -200,10 +204,18 @@ impl PyEncoder {
             "motor" => EncoderSide::Motor,
             "joint" => EncoderSide::Joint,
             other => {
-                return Err(jointspace::Error::unknown_name("encoder side", other, ["motor", "joint"])).py();
+                return Err(jointspace::Error::unknown_name(
+                    "encoder side",
+                    other,
+                    ["motor", "joint"],
+                ))
+                .py();
             }
         };
-        Ok(PyClassInitializer::from(PySensor::checked(Sensor::Encoder { counts_per_rev, side })?).add_subclass(PyEncoder))
+        Ok(
+            PyClassInitializer::from(PySensor::checked(Sensor::Encoder { counts_per_rev, side })?)
+                .add_subclass(PyEncoder),
+        )
     }
 }
 
@@ -236,7 +248,10 @@ impl PyTachometer {
     #[new]
     #[pyo3(signature = (noise = 0.0))]
     fn new(noise: f64) -> PyResult<PyClassInitializer<Self>> {
-        Ok(PyClassInitializer::from(PySensor::checked(Sensor::Tachometer { noise })?).add_subclass(PyTachometer))
+        Ok(
+            PyClassInitializer::from(PySensor::checked(Sensor::Tachometer { noise })?)
+                .add_subclass(PyTachometer),
+        )
     }
 }
 
@@ -253,13 +268,18 @@ impl PyModel {
     /// tool origin (m), `inertia` 3×3 about the payload's centre of mass in tool axes (kg·m²).
     fn _with_payload(&self, mass: f64, com: [f64; 3], inertia: [[f64; 3]; 3]) -> PyResult<PyModel> {
         let inertia = Matrix3::from_fn(|r, c| inertia[r][c]);
-        let model = (*self.model).clone().with_payload(mass, Vector3::from(com), inertia).py()?;
+        let model = (*self.model)
+            .clone()
+            .with_payload(mass, Vector3::from(com), inertia)
+            .py()?;
         Ok(PyModel::wrap(model))
     }
 
     /// A copy with every link's mass (and inertia) scaled by `factors` (one or one per link).
     fn _with_scaled_masses(&self, factors: Vec<f64>) -> PyResult<PyModel> {
-        Ok(PyModel::wrap((*self.model).clone().with_scaled_masses(&factors).py()?))
+        Ok(PyModel::wrap(
+            (*self.model).clone().with_scaled_masses(&factors).py()?,
+        ))
     }
 }
 

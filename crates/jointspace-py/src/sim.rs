@@ -43,7 +43,14 @@ fn disturbance(spec: (String, Vec<f64>, String, f64)) -> PyResult<Disturbance> {
         "constant" => DisturbanceKind::Constant,
         "step" => DisturbanceKind::Step { start },
         "noise" => DisturbanceKind::Noise,
-        other => return Err(Error::unknown_name("disturbance timing", other, ["constant", "step", "noise"])).py(),
+        other => {
+            return Err(Error::unknown_name(
+                "disturbance timing",
+                other,
+                ["constant", "step", "noise"],
+            ))
+            .py();
+        }
     };
     match kind.as_str() {
         "torque" => Ok(Disturbance::JointTorque {
@@ -69,7 +76,12 @@ fn options(d: &Bound<'_, PyDict>, q0: Option<Vec<f64>>, qd0: Option<Vec<f64>>) -
         "rk4" => Integrator::Rk4,
         "semi-implicit-euler" => Integrator::SemiImplicitEuler,
         other => {
-            return Err(Error::unknown_name("integrator", other, ["rk4", "semi-implicit-euler"])).py();
+            return Err(Error::unknown_name(
+                "integrator",
+                other,
+                ["rk4", "semi-implicit-euler"],
+            ))
+            .py();
         }
     };
     let sensors = get("sensors")?
@@ -109,7 +121,9 @@ fn options(d: &Bound<'_, PyDict>, q0: Option<Vec<f64>>, qd0: Option<Vec<f64>>) -
         log_every: get("log_every")?.extract()?,
         seed: get("seed")?.extract()?,
         ik: IkOptions {
-            mask: get("mask")?.extract::<Option<[bool; 6]>>()?.unwrap_or(defaults.ik.mask),
+            mask: get("mask")?
+                .extract::<Option<[bool; 6]>>()?
+                .unwrap_or(defaults.ik.mask),
             ..defaults.ik
         },
     })
@@ -182,12 +196,21 @@ pub fn simulate<'py>(
     log_dict(py, result.py()?)
 }
 
+/// One case of a batch from Python: (model, controller, reference, q0, qd0).
+type Case<'py> = (
+    PyRef<'py, PyModel>,
+    Bound<'py, PyAny>,
+    Bound<'py, PyAny>,
+    Option<Vec<f64>>,
+    Option<Vec<f64>>,
+);
+
 /// Many runs in parallel (GIL released): `cases` is a list of (model, controller,
 /// reference, q0, qd0) sharing `options`. Built-in controllers only.
 #[pyfunction]
 pub fn simulate_batch<'py>(
     py: Python<'py>,
-    cases: Vec<(PyRef<'py, PyModel>, Bound<'py, PyAny>, Bound<'py, PyAny>, Option<Vec<f64>>, Option<Vec<f64>>)>,
+    cases: Vec<Case<'py>>,
     options: &Bound<'py, PyDict>,
 ) -> PyResult<Vec<Bound<'py, PyDict>>> {
     let mut batch = Vec::with_capacity(cases.len());

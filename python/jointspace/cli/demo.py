@@ -7,7 +7,7 @@ import os
 
 import numpy as np
 
-from .. import models
+from .. import control, models, sim, trajectory
 from .common import format_matrix, format_q
 
 
@@ -68,10 +68,27 @@ def run(args: argparse.Namespace) -> int:
     for k, sol in enumerate(every.q):
         err = np.abs(puma.fk(sol) - target).max()
         print(f"  {k + 1}: {format_q(puma, sol)}  |FK(q) - T| = {err:.1e}")
+    section("closed loop: computed torque from qz to qr in 2 s (RK4, 1 ms steps)")
+    kp, kv = control.gains(wn=20.0, zeta=1.0)
+    start = puma.configuration("qz") + np.radians([2.0, -2.0, 2.0, 0.0, 1.0, 0.0])
+    move = trajectory.quintic(puma.configuration("qz"), puma.configuration("qr"), 2.0)
+    exact = sim.simulate(puma, control.ComputedTorque(puma, kp, kv), move, 2.5, q0=start)
+    print(f"gains kp = {kp:g}, kv = {kv:g} (wn = 20 rad/s, critically damped); starts 2 deg off the path")
+    print(f"exact model: max |error| after 0.5 s {np.abs(exact.error[exact.t > 0.5]).max():.2e} rad")
+    heavy = puma.with_payload(2.0)
+    mismatch = sim.simulate(heavy, control.ComputedTorque(puma, kp, kv), move, 2.5, q0=start)
+    print(
+        "with an unmodelled 2 kg payload: max |error| after 0.5 s "
+        f"{np.abs(mismatch.error[mismatch.t > 0.5]).max():.2e} rad"
+    )
     if not args.no_plot:
         os.makedirs(args.out, exist_ok=True)
         path = os.path.join(args.out, "puma560.png")
         puma.plot(q, path=path)
+        loop = os.path.join(args.out, "computed-torque.png")
+        mismatch.title = "puma560: computed torque, unmodelled 2 kg payload"
+        mismatch.plot(loop)
         section("pictures")
         print(f"saved {path}")
+        print(f"saved {loop}")
     return 0

@@ -83,15 +83,25 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--ki", type=float, help="integral gain for pid and computed-torque (default 0)")
     parser.add_argument("--dt", type=float, help="plant step (s, default 0.001)")
     parser.add_argument(
-        "--control-dt", type=float, help="digital controller period (s, a multiple of --dt); default continuous"
+        "--control-dt",
+        type=float,
+        help="digital controller period (s, a multiple of --dt); default continuous",
     )
     parser.add_argument("--integrator", choices=["rk4", "semi-implicit-euler"], help="default rk4")
-    parser.add_argument("--payload", type=float, help="a point mass (kg) at the plant's tool the controller ignores")
     parser.add_argument(
-        "--mass-scale", type=float, help="the plant's link masses times this (the controller keeps the nominal)"
+        "--payload", type=float, help="a point mass (kg) at the plant's tool the controller ignores"
     )
     parser.add_argument(
-        "--disturbance", type=float, nargs="+", metavar="TAU", help="a constant joint torque disturbance (N m)"
+        "--mass-scale",
+        type=float,
+        help="the plant's link masses times this (the controller keeps the nominal)",
+    )
+    parser.add_argument(
+        "--disturbance",
+        type=float,
+        nargs="+",
+        metavar="TAU",
+        help="a constant joint torque disturbance (N m)",
     )
     parser.add_argument("--rad", action="store_true", default=None, help="via points in radians")
     parser.add_argument("--plot", metavar="PNG", help="where to save the plot (default simulate.png)")
@@ -111,7 +121,9 @@ def _settings(args: argparse.Namespace) -> dict[str, Any]:
             scenario = tomllib.load(f)
         unknown = sorted(set(scenario) - set(DEFAULTS))
         if unknown:
-            raise JointspaceError(f"{args.scenario}: unknown keys {', '.join(unknown)}; known: {', '.join(DEFAULTS)}")
+            raise JointspaceError(
+                f"{args.scenario}: unknown keys {', '.join(unknown)}; known: {', '.join(DEFAULTS)}"
+            )
         settings.update(scenario)
     for key in DEFAULTS:
         value = getattr(args, key if key != "plot" else "plot", None)
@@ -194,10 +206,14 @@ def run(args: argparse.Namespace) -> int:
     elapsed = time.perf_counter() - started
     steps = round(tf / float(s["dt"]))
     rate = "continuous" if s["control_dt"] is None else f"every {float(s['control_dt']) * 1e3:g} ms"
-    print(f"{model.name}: {controller.name} control ({rate}), {s['integrator']}, dt = {float(s['dt']) * 1e3:g} ms")
-    print(f"reference: {reference.method} through {len(points)} points over {reference.duration:g} s; run {tf:g} s")
+    dt_ms = float(s["dt"]) * 1e3
+    print(f"{model.name}: {controller.name} control ({rate}), {s['integrator']}, dt = {dt_ms:g} ms")
+    print(f"reference: {reference.method} through {len(points)} points over {reference.duration:g} s", end="")
+    print(f"; run {tf:g} s")
     if plant is not model:
-        print(f"plant differs from the controller's model: payload {s['payload']} kg, masses x{s['mass_scale']}")
+        print(
+            f"plant differs from the controller's model: payload {s['payload']} kg, masses x{s['mass_scale']}"
+        )
     print(f"{steps} steps in {elapsed * 1e3:.1f} ms ({steps / elapsed:,.0f} steps/s)")
     unit = _scale(model, s["rad"])
     print("per joint: max |error|, final error (deg for revolute joints unless --rad)")

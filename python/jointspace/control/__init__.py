@@ -47,10 +47,10 @@ from .._core import (
     TransposeJacobianControl,
 )
 from .gains import gains, resonance_limit, steady_state_error
+from .metrics import step_info
 from .partition import Partitioned, Servo
 from .second_order import CRITICAL_RTOL, ResponseCoefficients, SecondOrder
 from .systems import CoupledSprings, MassSpringDamper, PendulumJoint, Simulation, TorsionalInertia
-from .metrics import step_info
 from .tasks import task_mask
 from .transfer import TransferFunction, group_roots
 
@@ -61,25 +61,25 @@ __all__ = [
     "CartesianComputedTorque",
     "ComputedTorque",
     "Controller",
+    "CoupledSprings",
     "DCMotor",
     "Encoder",
     "Gear",
     "InverseJacobianControl",
-    "PDGravity",
-    "Potentiometer",
-    "Sensor",
-    "Tachometer",
-    "TransposeJacobianControl",
-    "CoupledSprings",
     "MassSpringDamper",
+    "PDGravity",
     "Partitioned",
     "PendulumJoint",
+    "Potentiometer",
     "ResponseCoefficients",
     "SecondOrder",
+    "Sensor",
     "Servo",
     "Simulation",
+    "Tachometer",
     "TorsionalInertia",
     "TransferFunction",
+    "TransposeJacobianControl",
     "gains",
     "group_roots",
     "resonance_limit",

@@ -36,7 +36,9 @@ def step_info(
     t = np.asarray(t, dtype=float)
     y = np.asarray(y, dtype=float)
     if t.ndim != 1 or y.shape != t.shape or t.size < 2:
-        raise ShapeError(f"t and y must be two 1-D arrays of the same length >= 2, got {t.shape} and {y.shape}")
+        raise ShapeError(
+            f"t and y must be two 1-D arrays of the same length >= 2, got {t.shape} and {y.shape}"
+        )
     if not (np.isfinite(t).all() and np.isfinite(y).all()):
         raise NonFiniteError("t and y must be finite")
     if np.any(np.diff(t) <= 0):

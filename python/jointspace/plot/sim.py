@@ -9,13 +9,14 @@ import numpy as np
 
 
 def _error_unit(result: Any) -> tuple[np.ndarray, str]:
-    """The tracking error in a unit that keeps its axis readable: rad, mrad or µrad."""
+    """The tracking error in the unit that keeps its axis readable: rad, mrad, µrad or nrad
+    (of revolute joints; the same multiples of metres for prismatic ones)."""
     err = np.asarray(result.error)
     peak = float(np.abs(err).max()) if err.size else 0.0
     for scale, unit in ((1.0, "rad"), (1e-3, "mrad"), (1e-6, "µrad")):
-        if peak >= 10 * scale or unit == "µrad":
+        if peak >= scale:
             return err / scale, unit
-    return err, "rad"
+    return err / 1e-9, "nrad"
 
 
 def plot_sim(result: Any, path: str | Path | None = None, *, figsize: tuple[float, float] = (8.5, 8)) -> Any:

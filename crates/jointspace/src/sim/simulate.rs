@@ -413,7 +413,8 @@ impl<'a> Loop<'a> {
             .q0
             .as_ref()
             .map_or_else(|| vec![0.0; n], |q| q.as_slice().to_vec());
-        let reference = ReferenceEval::new(plant, source, &seed_q, options, controller.reads_tool_reference())?;
+        let reference =
+            ReferenceEval::new(plant, source, &seed_q, options, controller.reads_tool_reference())?;
         let inductive = plant
             .joints()
             .iter()
