@@ -164,6 +164,17 @@ def pinocchio_rate(robot, urdf, reference, q0, steps):
     return steps / best(loop, repeat=3)
 
 
+def with_actuators(urdf: str, n: int) -> str:
+    """The URDF with a simple transmission per joint, so that Drake's plant is actuated."""
+    transmissions = "".join(
+        f'<transmission name="t{i}"><type>transmission_interface/SimpleTransmission</type>'
+        f'<joint name="j{i}"><hardwareInterface>EffortJointInterface</hardwareInterface></joint>'
+        f'<actuator name="a{i}"><mechanicalReduction>1</mechanicalReduction></actuator></transmission>'
+        for i in range(n)
+    )
+    return urdf.replace("</robot>", transmissions + "</robot>")
+
+
 def drake_rate(urdf, q0, tf, steps):
     from pydrake.multibody.parsing import Parser
     from pydrake.multibody.plant import MultibodyPlant
@@ -172,6 +183,7 @@ def drake_rate(urdf, q0, tf, steps):
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
 
+    urdf = with_actuators(urdf, len(q0))
     builder = DiagramBuilder()
     plant = builder.AddSystem(MultibodyPlant(0.0))
     Parser(plant).AddModelsFromString(urdf, "urdf")

@@ -10,10 +10,8 @@ from jointspace.cli import main
 
 def test_the_issues_command_runs_and_saves_its_plot(capsys, tmp_path) -> None:
     out = tmp_path / "out.png"
-    code = main(
-        ["simulate", "puma560", "--controller", "computed-torque", "--via", "qz", "--via", "qr", "--tf", "2"]
-        + ["--plot", str(out)]
-    )
+    command = ["simulate", "puma560", "--controller", "computed-torque", "--via", "qz", "--via", "qr"]
+    code = main([*command, "--tf", "2", "--plot", str(out)])
     text = capsys.readouterr().out
     assert code == 0
     assert "computed-torque control (continuous)" in text and "steps/s" in text

@@ -9,7 +9,7 @@ mod common;
 
 use std::sync::{Arc, Mutex};
 
-use common::{Rng, random_dh_arm, random_q};
+use common::{Constant, Rng, random_dh_arm, random_q};
 use jointspace::control::{Controller, Reference};
 use jointspace::dynamics::{DynamicsOptions, DynamicsWorkspace, gravity, inverse_dynamics, static_torques};
 use jointspace::kinematics::{ReferenceFrame, forward_kinematics, jacobian};
@@ -124,35 +124,6 @@ impl Controller for ComputedTorque {
     }
     fn boxed_clone(&self) -> Box<dyn Controller> {
         Box::new(ComputedTorque::new(&self.model, self.kp, self.kv))
-    }
-}
-
-/// A constant torque.
-#[derive(Clone)]
-struct Constant(Vec<f64>);
-
-impl Controller for Constant {
-    fn name(&self) -> &'static str {
-        "test-constant"
-    }
-    fn check(&self, _: &Model) -> Result<()> {
-        Ok(())
-    }
-    fn torque(
-        &mut self,
-        _: f64,
-        _: &[f64],
-        _: &[f64],
-        _: &Reference,
-        _: &[f64],
-        tau: &mut [f64],
-        _: &mut [f64],
-    ) -> Result<()> {
-        tau.copy_from_slice(&self.0);
-        Ok(())
-    }
-    fn boxed_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
     }
 }
 

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::Rng;
+use common::{Constant, Rng};
 use jointspace::control::{Controller, Reference};
 use jointspace::drives::{EncoderSide, Gaussian, Gear, SampleHold, Sensor};
 use jointspace::dynamics::{DynamicsWorkspace, mass_matrix};
@@ -15,35 +15,6 @@ use jointspace::sim::{ReferenceSource, SimOptions, simulate};
 use jointspace::spatial::{Inertial, Pose};
 use jointspace::{Model, Result};
 use nalgebra::{DVector, Matrix3, Vector3};
-
-/// A constant torque command.
-#[derive(Clone)]
-struct Constant(Vec<f64>);
-
-impl Controller for Constant {
-    fn name(&self) -> &'static str {
-        "test-constant"
-    }
-    fn check(&self, _: &Model) -> Result<()> {
-        Ok(())
-    }
-    fn torque(
-        &mut self,
-        _: f64,
-        _: &[f64],
-        _: &[f64],
-        _: &Reference,
-        _: &[f64],
-        tau: &mut [f64],
-        _: &mut [f64],
-    ) -> Result<()> {
-        tau.copy_from_slice(&self.0);
-        Ok(())
-    }
-    fn boxed_clone(&self) -> Box<dyn Controller> {
-        Box::new(self.clone())
-    }
-}
 
 /// A 1-DoF rotor about z with moment of inertia `inertia` (kg·m²) about its axis, no gravity
 /// torque, driven by `motor` through a gear of ratio `ratio`.

@@ -208,3 +208,32 @@ pub fn random_q(rng: &mut Rng, model: &Model) -> Vec<f64> {
         })
         .collect()
 }
+
+/// A controller that always commands the same torques (a test double for the simulator).
+#[derive(Clone)]
+pub struct Constant(pub Vec<f64>);
+
+impl jointspace::control::Controller for Constant {
+    fn name(&self) -> &'static str {
+        "test-constant"
+    }
+    fn check(&self, _: &Model) -> jointspace::Result<()> {
+        Ok(())
+    }
+    fn torque(
+        &mut self,
+        _: f64,
+        _: &[f64],
+        _: &[f64],
+        _: &jointspace::control::Reference,
+        _: &[f64],
+        tau: &mut [f64],
+        _: &mut [f64],
+    ) -> jointspace::Result<()> {
+        tau.copy_from_slice(&self.0);
+        Ok(())
+    }
+    fn boxed_clone(&self) -> Box<dyn jointspace::control::Controller> {
+        Box::new(self.clone())
+    }
+}
