@@ -178,7 +178,7 @@ def with_actuators(urdf: str, n: int) -> str:
 def drake_rate(urdf, q0, tf, steps):
     from pydrake.multibody.parsing import Parser
     from pydrake.multibody.plant import MultibodyPlant
-    from pydrake.systems.analysis import RungeKutta3Integrator, Simulator
+    from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
     from pydrake.systems.controllers import InverseDynamicsController
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
@@ -206,7 +206,7 @@ def drake_rate(urdf, q0, tf, steps):
         simulator = Simulator(diagram)
         context = simulator.get_mutable_context()
         plant.SetPositions(plant.GetMyMutableContextFromRoot(context), q0)
-        integrator = simulator.reset_integrator(RungeKutta3Integrator(diagram, context))
+        integrator = ResetIntegratorFromFlags(simulator, "runge_kutta3", DT)
         integrator.set_fixed_step_mode(True)
         integrator.set_maximum_step_size(DT)
         simulator.Initialize()
