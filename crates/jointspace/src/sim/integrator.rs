@@ -41,6 +41,27 @@ impl Rk4 {
     where
         F: FnMut(f64, &[f64], &mut [f64]) -> Result<()>,
     {
+        self.check(x, h)?;
+        f(t, x, &mut self.k1)?;
+        self.finish(f, t, x, h)
+    }
+
+    /// The same step when ẋ at (`t`, `x`) is already known (`slope`, length `dim`, e.g. from
+    /// logging the state): one evaluation of `f` fewer, the same result.
+    pub fn step_with_slope<F>(&mut self, f: F, t: f64, x: &mut [f64], h: f64, slope: &[f64]) -> Result<()>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]) -> Result<()>,
+    {
+        self.check(x, h)?;
+        if slope.len() != self.k1.len() {
+            return Err(Error::dimension("slope", slope.len(), self.k1.len()));
+        }
+        self.k1.copy_from_slice(slope);
+        self.finish(f, t, x, h)
+    }
+
+    /// Errors unless `x` has the buffers' dimension and `h` is a finite positive step.
+    fn check(&self, x: &[f64], h: f64) -> Result<()> {
         if x.len() != self.k1.len() {
             return Err(Error::dimension("x", x.len(), self.k1.len()));
         }
@@ -50,7 +71,14 @@ impl Rk4 {
                 format!("step {h} must be finite and > 0"),
             ));
         }
-        f(t, x, &mut self.k1)?;
+        Ok(())
+    }
+
+    /// Stages 2–4 and the update, with k₁ in place.
+    fn finish<F>(&mut self, mut f: F, t: f64, x: &mut [f64], h: f64) -> Result<()>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]) -> Result<()>,
+    {
         axpy(&mut self.stage, x, 0.5 * h, &self.k1);
         f(t + 0.5 * h, &self.stage, &mut self.k2)?;
         axpy(&mut self.stage, x, 0.5 * h, &self.k2);

@@ -143,6 +143,9 @@ struct Plan {
     delay: usize,
     log_every: usize,
     rows: usize,
+    /// Whether sensors are read at every evaluation (continuous control with sensors), so that
+    /// two evaluations at one state differ by their noise.
+    continuous_sensors: bool,
 }
 
 impl Plan {
@@ -240,6 +243,7 @@ impl Plan {
             delay,
             log_every: options.log_every,
             rows,
+            continuous_sensors: control_every.is_none() && options.sensors.iter().any(Option::is_some),
         })
     }
 }
@@ -499,7 +503,13 @@ impl<'a> Loop<'a> {
             if self.inductive {
                 self.advance_currents(t, &mut x);
             }
+            // The logged ẋ is RK4's first stage when nothing moved x since and a second
+            // evaluation would not draw new sensor noise.
+            let slope_known = log_now && !self.inductive && !self.plan.continuous_sensors;
             match self.options.integrator {
+                Integrator::Rk4 if slope_known => {
+                    rk4.step_with_slope(|t, x, dx| self.derivative(t, x, dx), t, &mut x, dt, &dx)?
+                }
                 Integrator::Rk4 => rk4.step(|t, x, dx| self.derivative(t, x, dx), t, &mut x, dt)?,
                 Integrator::SemiImplicitEuler => self.semi_implicit_euler(t, &mut x, &mut dx, dt)?,
             }
