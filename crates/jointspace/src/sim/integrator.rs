@@ -48,6 +48,15 @@ impl Rk4 {
 
     /// The same step when ẋ at (`t`, `x`) is already known (`slope`, length `dim`, e.g. from
     /// logging the state): one evaluation of `f` fewer, the same result.
+    ///
+    /// ```
+    /// use jointspace::sim::integrator::Rk4;
+    /// let f = |_: f64, x: &[f64], dx: &mut [f64]| { dx[0] = x[1]; dx[1] = -x[0]; Ok(()) };
+    /// let (mut a, mut b) = ([1.0, 0.0], [1.0, 0.0]);
+    /// Rk4::new(2).step(f, 0.0, &mut a, 0.1).unwrap();
+    /// Rk4::new(2).step_with_slope(f, 0.0, &mut b, 0.1, &[0.0, -1.0]).unwrap();
+    /// assert_eq!(a, b);
+    /// ```
     pub fn step_with_slope<F>(&mut self, f: F, t: f64, x: &mut [f64], h: f64, slope: &[f64]) -> Result<()>
     where
         F: FnMut(f64, &[f64], &mut [f64]) -> Result<()>,
