@@ -58,6 +58,17 @@ def test_exact_continuous_computed_torque_gives_the_designed_error_dynamics(puma
         assert kv_fit / (2 * np.sqrt(kp_fit)) == pytest.approx(zeta, rel=1e-2)
 
 
+def test_computed_torque_on_a_one_dof_mass_gives_the_designed_error_dynamics() -> None:
+    robot = slider(3.0)
+    wn, zeta = 9.0, 0.4
+    kp, kv = control.gains(wn, zeta)
+    reference = tj.quintic([0.0], [0.5], 1.0)
+    result = sim.simulate(robot, control.ComputedTorque(robot, kp, kv), reference, 2.0, dt=5e-4, q0=[0.05])
+    kp_fit, kv_fit = fitted_kp_kv(result, 0)
+    assert np.sqrt(kp_fit) == pytest.approx(wn, rel=1e-2)
+    assert kv_fit / (2 * np.sqrt(kp_fit)) == pytest.approx(zeta, rel=1e-2)
+
+
 def test_exact_model_tracks_a_quintic_within_a_microradian(puma) -> None:
     q0 = puma.configuration("qz")
     reference = tj.quintic(q0, puma.configuration("qr"), 1.5)
