@@ -59,7 +59,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "simulate",
         help="a closed-loop run: a controller tracks a trajectory through via points",
         description="Simulate a robot under a controller (Craig ch. 9-10) following a quintic or spline "
-        "through the via points, print the tracking error and step metrics, and save a plot of the "
+        "through the via points, print the tracking error per joint, and save a plot of the "
         "error, torques and currents. Gains come from the closed-loop natural frequency --wn and damping "
         "--zeta: kp = wn^2, kv = 2 zeta wn (per unit mass for the model-based laws; scaled by the diagonal "
         "of M at the start for pd, pid and pd-gravity).",
