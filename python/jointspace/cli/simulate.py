@@ -126,7 +126,7 @@ def _settings(args: argparse.Namespace) -> dict[str, Any]:
             )
         settings.update(scenario)
     for key in DEFAULTS:
-        value = getattr(args, key if key != "plot" else "plot", None)
+        value = getattr(args, key, None)
         if value is not None:
             settings[key] = value
     if settings["robot"] is None:
