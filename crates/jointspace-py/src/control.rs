@@ -6,7 +6,7 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use jointspace::control::cartesian::DEFAULT_DAMPING;
 use jointspace::control::{
     CartesianComputedTorque, CartesianGains, ComputedTorque, Controller, InverseJacobian, JointGains, Pd,
-    PdGravity, Pid, Reference, TransposeJacobian,
+    PdGravity, Pid, Reference, Sensed, TransposeJacobian,
 };
 use jointspace::{Error, Model};
 use nalgebra::Vector6;
@@ -377,13 +377,13 @@ impl Controller for PythonController {
     fn torque(
         &mut self,
         t: f64,
-        q: &[f64],
-        qd: &[f64],
+        sensed: &Sensed<'_>,
         reference: &Reference,
         _z: &[f64],
         tau: &mut [f64],
         _zdot: &mut [f64],
     ) -> jointspace::Result<()> {
+        let (q, qd) = (sensed.q, sensed.qd);
         Python::attach(|py| self.call(py, t, q, qd, reference, tau)).map_err(|error| {
             let message = format!("the Python controller raised {error}");
             if let Ok(mut slot) = self.raised.lock() {

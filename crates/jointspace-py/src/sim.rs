@@ -126,6 +126,7 @@ fn options(d: &Bound<'_, PyDict>, q0: Option<Vec<f64>>, qd0: Option<Vec<f64>>) -
                 .unwrap_or(defaults.ik.mask),
             ..defaults.ik
         },
+        ..defaults
     })
 }
 

@@ -52,8 +52,7 @@ fn bench(c: &mut Criterion) {
                 b.iter(|| {
                     law.torque(
                         0.0,
-                        black_box(&q),
-                        black_box(&qd),
+                        &Sensed::joints(black_box(&q), black_box(&qd)),
                         &reference,
                         &z,
                         &mut tau,

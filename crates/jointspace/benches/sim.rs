@@ -5,7 +5,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use jointspace::control::{Controller, Reference};
+use jointspace::control::{Controller, Reference, Sensed};
 use jointspace::dynamics::{DynamicsOptions, DynamicsWorkspace, inverse_dynamics};
 use jointspace::model::zoo;
 use jointspace::sim::{ReferenceSource, SimOptions, simulate};
@@ -29,13 +29,13 @@ impl Controller for ComputedTorque {
     fn torque(
         &mut self,
         _: f64,
-        q: &[f64],
-        qd: &[f64],
+        sensed: &Sensed<'_>,
         r: &Reference,
         _: &[f64],
         tau: &mut [f64],
         _: &mut [f64],
     ) -> Result<()> {
+        let (q, qd) = (sensed.q, sensed.qd);
         for j in 0..q.len() {
             self.qdd[j] = r.qdd[j] + 20.0 * (r.qd[j] - qd[j]) + 100.0 * (r.q[j] - q[j]);
         }

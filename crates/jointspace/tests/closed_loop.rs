@@ -10,7 +10,7 @@ mod common;
 use std::sync::{Arc, Mutex};
 
 use common::{Constant, Rng, random_dh_arm, random_q};
-use jointspace::control::{Controller, Reference};
+use jointspace::control::{Controller, Reference, Sensed};
 use jointspace::dynamics::{DynamicsOptions, DynamicsWorkspace, gravity, inverse_dynamics, static_torques};
 use jointspace::kinematics::{ReferenceFrame, forward_kinematics, jacobian};
 use jointspace::model::{DhConvention, DhTable, Drive, Joint, JointKind, Limits, ModelBuilder, zoo};
@@ -48,13 +48,13 @@ impl Controller for Pid {
     fn torque(
         &mut self,
         _t: f64,
-        q: &[f64],
-        qd: &[f64],
+        sensed: &Sensed<'_>,
         r: &Reference,
         z: &[f64],
         tau: &mut [f64],
         zdot: &mut [f64],
     ) -> Result<()> {
+        let (q, qd) = (sensed.q, sensed.qd);
         for j in 0..q.len() {
             let e = r.q[j] - q[j];
             tau[j] = self.kp * e + self.kv * (r.qd[j] - qd[j]);
@@ -103,13 +103,13 @@ impl Controller for ComputedTorque {
     fn torque(
         &mut self,
         _t: f64,
-        q: &[f64],
-        qd: &[f64],
+        sensed: &Sensed<'_>,
         r: &Reference,
         _z: &[f64],
         tau: &mut [f64],
         _zdot: &mut [f64],
     ) -> Result<()> {
+        let (q, qd) = (sensed.q, sensed.qd);
         for j in 0..q.len() {
             self.qdd[j] = r.qdd[j] + self.kv * (r.qd[j] - qd[j]) + self.kp * (r.q[j] - q[j]);
         }
@@ -146,14 +146,13 @@ impl Controller for Recorder {
     fn torque(
         &mut self,
         t: f64,
-        q: &[f64],
-        _: &[f64],
+        sensed: &Sensed<'_>,
         r: &Reference,
         _: &[f64],
         tau: &mut [f64],
         _: &mut [f64],
     ) -> Result<()> {
-        self.calls.lock().unwrap().push((t, q.to_vec(), r.clone()));
+        self.calls.lock().unwrap().push((t, sensed.q.to_vec(), r.clone()));
         tau.fill(0.0);
         Ok(())
     }

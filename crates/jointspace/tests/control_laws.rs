@@ -9,7 +9,7 @@ use common::{Rng, random_dh_arm, random_q, random_tree};
 
 use jointspace::control::{
     CartesianComputedTorque, CartesianGains, ComputedTorque, Controller, InverseJacobian, JointGains, Pd,
-    PdGravity, Pid, Reference, TransposeJacobian,
+    PdGravity, Pid, Reference, Sensed, TransposeJacobian,
 };
 use jointspace::dynamics::cartesian::cartesian_dynamics_masked;
 use jointspace::dynamics::{
@@ -130,7 +130,7 @@ fn computed_torque_with_the_exact_model_leaves_the_servo_acceleration() {
             let z = rng.vector(n, -0.2, 0.2);
             let reference = random_reference(&mut rng, &arm);
             let (mut tau, mut zdot) = (vec![0.0; n], vec![0.0; n]);
-            ct.torque(0.0, &q, &qd, &reference, &z, &mut tau, &mut zdot)
+            ct.torque(0.0, &Sensed::joints(&q, &qd), &reference, &z, &mut tau, &mut zdot)
                 .unwrap();
             let qdd = forward_dynamics(&arm, &mut plant, &q, &qd, &tau, ForwardMethod::Aba, &PLANT).unwrap();
             let expected = servo_by_hand(&gains, &reference, &q, &qd, &z);
@@ -163,7 +163,7 @@ fn computed_torque_with_a_wrong_model_fails_by_the_predicted_amount() {
                 let (q, qd) = (random_q(&mut rng, plant), rng.vector(n, -1.0, 1.0));
                 let reference = random_reference(&mut rng, plant);
                 let mut tau = vec![0.0; n];
-                ct.torque(0.0, &q, &qd, &reference, &[], &mut tau, &mut [])
+                ct.torque(0.0, &Sensed::joints(&q, &qd), &reference, &[], &mut tau, &mut [])
                     .unwrap();
                 let servo = servo_by_hand(&gains, &reference, &q, &qd, &[0.0; 8][..n]);
                 assert!(max_abs(&DVector::from_column_slice(ct.servo_acceleration()), &servo) < 1e-12);
@@ -214,7 +214,7 @@ fn pd_and_pid_follow_their_hand_formulas() {
             );
             let reference = random_reference(&mut rng, &model);
             let mut tau = vec![0.0; n];
-            pd.torque(0.0, &q, &qd, &reference, &[], &mut tau, &mut [])
+            pd.torque(0.0, &Sensed::joints(&q, &qd), &reference, &[], &mut tau, &mut [])
                 .unwrap();
             for i in 0..n {
                 let expected =
@@ -222,7 +222,7 @@ fn pd_and_pid_follow_their_hand_formulas() {
                 assert!((tau[i] - expected).abs() < 1e-12 * (1.0 + expected.abs()));
             }
             let mut zdot = vec![0.0; n];
-            pid.torque(0.0, &q, &qd, &reference, &z, &mut tau, &mut zdot)
+            pid.torque(0.0, &Sensed::joints(&q, &qd), &reference, &z, &mut tau, &mut zdot)
                 .unwrap();
             for i in 0..n {
                 let e = reference.q[i] - q[i];
@@ -246,8 +246,15 @@ fn pid_anti_windup_clamps_and_holds_the_integral() {
     let q = [0.0, 0.0, -1.0, 0.0];
     let z = [0.5, -0.9, -0.6, 0.0];
     let (mut tau, mut zdot) = ([0.0; 4], [0.0; 4]);
-    pid.torque(0.0, &q, &[0.0; 4], &reference, &z, &mut tau, &mut zdot)
-        .unwrap();
+    pid.torque(
+        0.0,
+        &Sensed::joints(&q, &[0.0; 4]),
+        &reference,
+        &z,
+        &mut tau,
+        &mut zdot,
+    )
+    .unwrap();
     // joint 1: at +limit, e > 0 pushes outward → held; joint 2: beyond −limit, e < 0 → held,
     // and the law uses −0.5; joint 3: beyond −limit but e > 0 brings it back → integrates;
     // joint 4: limit 0 disables the integral.
@@ -257,8 +264,7 @@ fn pid_anti_windup_clamps_and_holds_the_integral() {
     let reference = Reference::at_rest(&[-1.0, 0.0, 0.0, 0.0], Pose::identity());
     pid.torque(
         0.0,
-        &[0.0; 4],
-        &[0.0; 4],
+        &Sensed::joints(&[0.0; 4], &[0.0; 4]),
         &reference,
         &[0.5, 0.0, 0.0, 0.0],
         &mut tau,
@@ -280,7 +286,14 @@ fn unit_mass_run(law: &mut dyn Controller, f: f64, tf: f64) -> (f64, Vec<f64>) {
         rk4.step(
             |t, s, ds| {
                 let (mut tau, mut zdot) = ([0.0], vec![0.0; nz]);
-                law.torque(t, &s[..1], &s[1..2], &reference, &s[2..], &mut tau, &mut zdot)?;
+                law.torque(
+                    t,
+                    &Sensed::joints(&s[..1], &s[1..2]),
+                    &reference,
+                    &s[2..],
+                    &mut tau,
+                    &mut zdot,
+                )?;
                 ds[0] = s[1];
                 ds[1] = tau[0] + f;
                 ds[2..].copy_from_slice(&zdot);
@@ -339,8 +352,15 @@ fn pd_gravity_holds_the_arm_at_its_set_point() {
         let q = random_q(&mut rng, &arm);
         let mut tau = vec![0.0; n];
         let reference = Reference::at_rest(&q, Pose::identity());
-        law.torque(0.0, &q, &vec![0.0; n], &reference, &[], &mut tau, &mut [])
-            .unwrap();
+        law.torque(
+            0.0,
+            &Sensed::joints(&q, &vec![0.0; n]),
+            &reference,
+            &[],
+            &mut tau,
+            &mut [],
+        )
+        .unwrap();
         let opts = DynamicsOptions::default();
         let qdd =
             forward_dynamics(&arm, &mut ws, &q, &vec![0.0; n], &tau, ForwardMethod::Aba, &opts).unwrap();
@@ -348,13 +368,20 @@ fn pd_gravity_holds_the_arm_at_its_set_point() {
         // Off the set point it adds Ĝ to the PD torques.
         let reference = random_reference(&mut rng, &arm);
         let qd = rng.vector(n, -1.0, 1.0);
-        law.torque(0.0, &q, &qd, &reference, &[], &mut tau, &mut [])
+        law.torque(0.0, &Sensed::joints(&q, &qd), &reference, &[], &mut tau, &mut [])
             .unwrap();
         let g = gravity(&arm, &mut ws, &q, None).unwrap().clone();
         let mut pd = Pd::new(JointGains::critical(n, 3.0).unwrap()).unwrap();
         let mut pd_tau = vec![0.0; n];
-        pd.torque(0.0, &q, &qd, &reference, &[], &mut pd_tau, &mut [])
-            .unwrap();
+        pd.torque(
+            0.0,
+            &Sensed::joints(&q, &qd),
+            &reference,
+            &[],
+            &mut pd_tau,
+            &mut [],
+        )
+        .unwrap();
         assert!(max_abs(&DVector::from_vec(tau.clone()), &(DVector::from_vec(pd_tau) + g)) < 1e-10);
     }
 }
@@ -427,28 +454,55 @@ fn controllers_check_the_plant_and_their_inputs() {
     let reference = Reference::at_rest(&[0.0; 6], Pose::identity());
     let mut tau = [0.0; 6];
     let err = law
-        .torque(0.0, &[0.0; 5], &[0.0; 6], &reference, &[], &mut tau, &mut [])
+        .torque(
+            0.0,
+            &Sensed::joints(&[0.0; 5], &[0.0; 6]),
+            &reference,
+            &[],
+            &mut tau,
+            &mut [],
+        )
         .unwrap_err();
     assert_eq!(err, Error::dimension("q", 5, 6));
     let err = law
-        .torque(0.0, &[0.0; 6], &[f64::NAN; 6], &reference, &[], &mut tau, &mut [])
+        .torque(
+            0.0,
+            &Sensed::joints(&[0.0; 6], &[f64::NAN; 6]),
+            &reference,
+            &[],
+            &mut tau,
+            &mut [],
+        )
         .unwrap_err();
     assert!(matches!(err, Error::NonFinite { .. }));
     let short = Reference::at_rest(&[0.0; 2], Pose::identity());
     let err = law
-        .torque(0.0, &[0.0; 6], &[0.0; 6], &short, &[], &mut tau, &mut [])
+        .torque(
+            0.0,
+            &Sensed::joints(&[0.0; 6], &[0.0; 6]),
+            &short,
+            &[],
+            &mut tau,
+            &mut [],
+        )
         .unwrap_err();
     assert_eq!(err, Error::dimension("reference.q", 2, 6));
     let err = law
-        .torque(0.0, &[0.0; 6], &[0.0; 6], &reference, &[0.0], &mut tau, &mut [])
+        .torque(
+            0.0,
+            &Sensed::joints(&[0.0; 6], &[0.0; 6]),
+            &reference,
+            &[0.0],
+            &mut tau,
+            &mut [],
+        )
         .unwrap_err();
     assert_eq!(err, Error::dimension("z", 1, 0));
     let mut pid = Pid::new(JointGains::critical(6, 1.0).unwrap()).unwrap();
     let err = pid
         .torque(
             0.0,
-            &[0.0; 6],
-            &[0.0; 6],
+            &Sensed::joints(&[0.0; 6], &[0.0; 6]),
             &reference,
             &[0.0; 6],
             &mut tau,
@@ -750,7 +804,7 @@ fn transpose_jacobian_applies_the_statics_of_the_cartesian_force() {
             let (q, qd) = (random_q(&mut rng, &arm), rng.vector(n, -1.0, 1.0));
             let (reference, e) = cartesian_reference(&mut rng, &arm, &q);
             let mut tau = vec![0.0; n];
-            law.torque(0.0, &q, &qd, &reference, &[], &mut tau, &mut [])
+            law.torque(0.0, &Sensed::joints(&q, &qd), &reference, &[], &mut tau, &mut [])
                 .unwrap();
             let ed = reference.twist - twist_numeric(&arm, &q, &qd);
             let f = masked6(gains.kp.component_mul(&e) + gains.kv.component_mul(&ed), mask);
@@ -829,10 +883,10 @@ fn strictly_cartesian_arm_makes_the_inverse_and_transpose_schemes_agree() {
         let (reference, _) = cartesian_reference(&mut rng, &arm, &q);
         let (mut a, mut b) = ([0.0; 3], [0.0; 3]);
         inverse
-            .torque(0.0, &q, &qd, &reference, &[], &mut a, &mut [])
+            .torque(0.0, &Sensed::joints(&q, &qd), &reference, &[], &mut a, &mut [])
             .unwrap();
         transpose
-            .torque(0.0, &q, &qd, &reference, &[], &mut b, &mut [])
+            .torque(0.0, &Sensed::joints(&q, &qd), &reference, &[], &mut b, &mut [])
             .unwrap();
         assert!(
             (0..3).all(|i| (a[i] - b[i]).abs() < 1e-12 * (1.0 + b[i].abs())),
@@ -866,7 +920,7 @@ fn inverse_jacobian_maps_the_errors_through_the_pseudo_inverse() {
             let (reference, e) = cartesian_reference(&mut rng, &arm, &q);
             let mut tau = vec![0.0; n];
             let damped_before = law.singularity().damped;
-            law.torque(0.0, &q, &qd, &reference, &[], &mut tau, &mut [])
+            law.torque(0.0, &Sensed::joints(&q, &qd), &reference, &[], &mut tau, &mut [])
                 .unwrap();
             if law.singularity().damped > damped_before {
                 continue; // near a singularity: damped on purpose, checked below
@@ -931,7 +985,7 @@ fn cartesian_computed_torque_with_the_exact_model_gives_the_servo_acceleration()
             let (reference, e) = cartesian_reference(&mut rng, &arm, &q);
             let mut tau = vec![0.0; n];
             let damped_before = law.singularity().damped;
-            law.torque(0.0, &q, &qd, &reference, &[], &mut tau, &mut [])
+            law.torque(0.0, &Sensed::joints(&q, &qd), &reference, &[], &mut tau, &mut [])
                 .unwrap();
             if law.singularity().damped > damped_before {
                 continue;
@@ -976,9 +1030,9 @@ fn null_space_damping_leaves_the_task_alone_and_stops_the_self_motion() {
         let (reference, _) = cartesian_reference(&mut rng, &arm, &q);
         let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
         damped
-            .torque(0.0, &q, &qd, &reference, &[], &mut a, &mut [])
+            .torque(0.0, &Sensed::joints(&q, &qd), &reference, &[], &mut a, &mut [])
             .unwrap();
-        free.torque(0.0, &q, &qd, &reference, &[], &mut b, &mut [])
+        free.torque(0.0, &Sensed::joints(&q, &qd), &reference, &[], &mut b, &mut [])
             .unwrap();
         if damped.singularity().damped > 0 {
             continue;
@@ -1013,7 +1067,14 @@ fn null_space_damping_leaves_the_task_alone_and_stops_the_self_motion() {
             rk4.step(
                 |t, s, ds| {
                     let mut tau = [0.0; 3];
-                    law.torque(t, &s[..3], &s[3..], &reference, &[], &mut tau, &mut [])?;
+                    law.torque(
+                        t,
+                        &Sensed::joints(&s[..3], &s[3..]),
+                        &reference,
+                        &[],
+                        &mut tau,
+                        &mut [],
+                    )?;
                     let qdd = forward_dynamics(
                         &arm,
                         &mut plant,
@@ -1072,8 +1133,7 @@ fn near_a_singularity_the_torques_stay_finite_and_the_report_says_so() {
     undamped
         .torque(
             0.0,
-            &near,
-            &[0.0; 2],
+            &Sensed::joints(&near, &[0.0; 2]),
             &reference_at(&near),
             &[],
             &mut tau,
@@ -1097,8 +1157,15 @@ fn near_a_singularity_the_torques_stay_finite_and_the_report_says_so() {
         let t = 0.1 * k as f64;
         let reference = reference_at(&q);
         for law in [&mut law as &mut dyn Controller, &mut cct, &mut tjt] {
-            law.torque(t, &q, &[0.0; 2], &reference, &[], &mut tau, &mut [])
-                .unwrap();
+            law.torque(
+                t,
+                &Sensed::joints(&q, &[0.0; 2]),
+                &reference,
+                &[],
+                &mut tau,
+                &mut [],
+            )
+            .unwrap();
             assert!(
                 tau.iter().all(|t| t.is_finite() && t.abs() < 1e3),
                 "{} at q₂ = {q2}: {tau:?}",
@@ -1148,8 +1215,15 @@ fn near_a_singularity_the_torques_stay_finite_and_the_report_says_so() {
     ];
     for law in laws.iter_mut() {
         let mut tau = [0.0; 6];
-        law.torque(0.0, &q, &[0.1; 6], &reference, &[], &mut tau, &mut [])
-            .unwrap();
+        law.torque(
+            0.0,
+            &Sensed::joints(&q, &[0.1; 6]),
+            &reference,
+            &[],
+            &mut tau,
+            &mut [],
+        )
+        .unwrap();
         assert!(
             tau.iter().all(|t| t.is_finite() && t.abs() < 1e4),
             "{}: {tau:?}",
@@ -1206,7 +1280,14 @@ fn cartesian_controllers_reject_what_they_cannot_do() {
     let mut reference = Reference::at_rest(&[0.0; 2], Pose::identity());
     reference.twist[1] = f64::NAN;
     let err = law
-        .torque(0.0, &[0.0; 2], &[0.0; 2], &reference, &[], &mut [0.0; 2], &mut [])
+        .torque(
+            0.0,
+            &Sensed::joints(&[0.0; 2], &[0.0; 2]),
+            &reference,
+            &[],
+            &mut [0.0; 2],
+            &mut [],
+        )
         .unwrap_err();
     assert!(matches!(err, Error::NonFinite { .. }), "{err}");
 }
@@ -1293,12 +1374,19 @@ fn torque_calls_do_not_allocate() {
         let (qd, z) = (vec![0.1; n], vec![0.01; law.state_len()]);
         let reference = Reference::at_rest(&vec![0.3; n], tool_pose(model, &vec![0.3; n]));
         let (mut tau, mut zdot) = (vec![0.0; n], vec![0.0; law.state_len()]);
-        law.torque(0.0, &q, &qd, &reference, &z, &mut tau, &mut zdot)
+        law.torque(0.0, &Sensed::joints(&q, &qd), &reference, &z, &mut tau, &mut zdot)
             .unwrap(); // warm up
         let before = ALLOCATIONS.with(|c| c.get());
         for k in 0..10 {
-            law.torque(k as f64 * 1e-3, &q, &qd, &reference, &z, &mut tau, &mut zdot)
-                .unwrap();
+            law.torque(
+                k as f64 * 1e-3,
+                &Sensed::joints(&q, &qd),
+                &reference,
+                &z,
+                &mut tau,
+                &mut zdot,
+            )
+            .unwrap();
         }
         let allocations = ALLOCATIONS.with(|c| c.get()) - before;
         assert_eq!(

@@ -6,7 +6,7 @@
 mod common;
 
 use common::{Constant, Rng};
-use jointspace::control::{Controller, Reference};
+use jointspace::control::{Controller, Reference, Sensed};
 use jointspace::drives::{EncoderSide, Gaussian, Gear, SampleHold, Sensor};
 use jointspace::dynamics::{DynamicsWorkspace, mass_matrix};
 use jointspace::model::{DcMotor, Drive, Joint, JointKind, Limits, ModelBuilder, zoo};
@@ -388,14 +388,13 @@ fn digital_encoder_feeds_the_controller_quantised_angles() {
         fn torque(
             &mut self,
             _: f64,
-            q: &[f64],
-            qd: &[f64],
+            sensed: &Sensed<'_>,
             _: &Reference,
             _: &[f64],
             tau: &mut [f64],
             _: &mut [f64],
         ) -> Result<()> {
-            self.0.lock().unwrap().push((q[0], qd[0]));
+            self.0.lock().unwrap().push((sensed.q[0], sensed.qd[0]));
             tau[0] = 0.0;
             Ok(())
         }

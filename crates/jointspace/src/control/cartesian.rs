@@ -17,7 +17,7 @@
 use nalgebra::{DVector, DVectorView, DVectorViewMut, Matrix6, Matrix6xX, SymmetricEigen, Vector6};
 
 use super::joint::{check_io, check_same_arm};
-use super::{Controller, JointGains, Reference};
+use super::{Controller, JointGains, Reference, Sensed};
 use crate::data::Data;
 use crate::dynamics::cartesian::{
     TASK_ROW_NAMES, check_mask, invert_masked, masked_gram, rank_bound, row_names, singular_range,
@@ -400,7 +400,7 @@ impl Kinematic {
 /// forward_kinematics(&arm, &mut data, &[0.3, 1.2]).unwrap();
 /// let reference = Reference::at_rest(&[0.3, 1.2], data.tool_pose);
 /// let mut tau = [1.0; 2];
-/// law.torque(0.0, &[0.3, 1.2], &[0.0; 2], &reference, &[], &mut tau, &mut []).unwrap();
+/// law.torque(0.0, &Sensed::joints(&[0.3, 1.2], &[0.0; 2]), &reference, &[], &mut tau, &mut []).unwrap();
 /// assert!(tau.iter().all(|t| t.abs() < 1e-12)); // on the reference (gravity is along the axes)
 /// ```
 #[derive(Debug, Clone)]
@@ -479,13 +479,13 @@ impl Controller for InverseJacobian {
     fn torque(
         &mut self,
         t: f64,
-        q: &[f64],
-        qd: &[f64],
+        sensed: &Sensed<'_>,
         reference: &Reference,
         z: &[f64],
         tau: &mut [f64],
         zdot: &mut [f64],
     ) -> Result<()> {
+        let (q, qd) = (sensed.q, sensed.qd);
         let n = self.core.model.dof();
         check_io(n, 0, q, qd, reference, z, tau, zdot)?;
         let (e, ed) = self.core.errors(q, qd, reference, self.mask)?;
@@ -536,7 +536,7 @@ impl Controller for InverseJacobian {
 /// // Stretched along x (singular for x), asked 0.1 m along y: F = (0, 10), τ = Jᵀ F = (20, 10).
 /// let reference = Reference::at_rest(&[0.0, 0.0], transl(2.0, 0.1, 0.0));
 /// let mut tau = [0.0; 2];
-/// law.torque(0.0, &[0.0, 0.0], &[0.0; 2], &reference, &[], &mut tau, &mut []).unwrap();
+/// law.torque(0.0, &Sensed::joints(&[0.0, 0.0], &[0.0; 2]), &reference, &[], &mut tau, &mut []).unwrap();
 /// assert!((tau[0] - 20.0).abs() < 1e-12 && (tau[1] - 10.0).abs() < 1e-12);
 /// ```
 #[derive(Debug, Clone)]
@@ -585,13 +585,13 @@ impl Controller for TransposeJacobian {
     fn torque(
         &mut self,
         t: f64,
-        q: &[f64],
-        qd: &[f64],
+        sensed: &Sensed<'_>,
         reference: &Reference,
         z: &[f64],
         tau: &mut [f64],
         zdot: &mut [f64],
     ) -> Result<()> {
+        let (q, qd) = (sensed.q, sensed.qd);
         let n = self.core.model.dof();
         check_io(n, 0, q, qd, reference, z, tau, zdot)?;
         let mask = self.gains.mask;
@@ -646,7 +646,7 @@ impl Controller for TransposeJacobian {
 /// let mut data = Data::new(&arm);
 /// forward_kinematics(&arm, &mut data, &q).unwrap();
 /// let mut tau = [1.0; 3];
-/// law.torque(0.0, &q, &[0.0; 3], &Reference::at_rest(&q, data.tool_pose), &[], &mut tau, &mut []).unwrap();
+/// law.torque(0.0, &Sensed::joints(&q, &[0.0; 3]), &Reference::at_rest(&q, data.tool_pose), &[], &mut tau, &mut []).unwrap();
 /// assert!(tau.iter().all(|t| t.abs() < 1e-9)); // at rest on the reference, gravity along the axes
 /// assert!(law.report().unwrap().contains("no evaluation needed damping"));
 /// ```
@@ -750,13 +750,13 @@ impl Controller for CartesianComputedTorque {
     fn torque(
         &mut self,
         t: f64,
-        q: &[f64],
-        qd: &[f64],
+        sensed: &Sensed<'_>,
         reference: &Reference,
         z: &[f64],
         tau: &mut [f64],
         zdot: &mut [f64],
     ) -> Result<()> {
+        let (q, qd) = (sensed.q, sensed.qd);
         let n = self.model.dof();
         check_io(n, 0, q, qd, reference, z, tau, zdot)?;
         check_cartesian_reference(reference)?;

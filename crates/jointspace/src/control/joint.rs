@@ -7,7 +7,7 @@
 
 use nalgebra::DVector;
 
-use super::{Controller, Reference};
+use super::{Controller, Reference, Sensed};
 use crate::dynamics::{DynamicsOptions, DynamicsWorkspace, gravity, inverse_dynamics};
 use crate::error::{Error, Result, check_finite, check_vector, joint_label};
 use crate::model::Model;
@@ -289,12 +289,12 @@ pub(crate) fn check_same_arm(law: &str, model: &Model, plant: &Model) -> Result<
 /// error e = K_p⁻¹ G(q) (the course's e_ss = f_dist / kp).
 ///
 /// ```
-/// use jointspace::control::{Controller, JointGains, Pd, Reference};
+/// use jointspace::control::{Controller, JointGains, Pd, Reference, Sensed};
 /// use jointspace::spatial::Pose;
 /// let mut pd = Pd::new(JointGains::new(&[100.0, 50.0], &[20.0, 10.0]).unwrap()).unwrap();
 /// let reference = Reference::at_rest(&[1.0, 0.0], Pose::identity());
 /// let mut tau = [0.0; 2];
-/// pd.torque(0.0, &[0.5, 0.0], &[0.0, 1.0], &reference, &[], &mut tau, &mut []).unwrap();
+/// pd.torque(0.0, &Sensed::joints(&[0.5, 0.0], &[0.0, 1.0]), &reference, &[], &mut tau, &mut []).unwrap();
 /// assert_eq!(tau, [100.0 * 0.5, -10.0]);
 /// ```
 #[derive(Debug, Clone, PartialEq)]
@@ -328,13 +328,13 @@ impl Controller for Pd {
     fn torque(
         &mut self,
         _t: f64,
-        q: &[f64],
-        qd: &[f64],
+        sensed: &Sensed<'_>,
         reference: &Reference,
         z: &[f64],
         tau: &mut [f64],
         zdot: &mut [f64],
     ) -> Result<()> {
+        let (q, qd) = (sensed.q, sensed.qd);
         check_io(self.gains.len(), 0, q, qd, reference, z, tau, zdot)?;
         self.gains.servo(q, qd, reference, &[], tau, &mut []);
         Ok(())
@@ -354,14 +354,14 @@ impl Controller for Pd {
 /// pushes it outward (anti-windup). Its state z (length n) is the integral of the error.
 ///
 /// ```
-/// use jointspace::control::{Controller, JointGains, Pid, Reference};
+/// use jointspace::control::{Controller, JointGains, Pid, Reference, Sensed};
 /// use jointspace::spatial::Pose;
 /// let gains = JointGains::new(&[10.0], &[1.0]).unwrap().with_integral(&[5.0], &[0.2]).unwrap();
 /// let mut pid = Pid::new(gains).unwrap();
 /// let reference = Reference::at_rest(&[1.0], Pose::identity());
 /// let (mut tau, mut zdot) = ([0.0], [0.0]);
 /// // z = 0.3 is beyond the limit 0.2: the law uses 0.2, and e = 1 > 0 stops the integration.
-/// pid.torque(0.0, &[0.0], &[0.0], &reference, &[0.3], &mut tau, &mut zdot).unwrap();
+/// pid.torque(0.0, &Sensed::joints(&[0.0], &[0.0]), &reference, &[0.3], &mut tau, &mut zdot).unwrap();
 /// assert_eq!((tau[0], zdot[0]), (10.0 + 5.0 * 0.2, 0.0));
 /// ```
 #[derive(Debug, Clone, PartialEq)]
@@ -398,13 +398,13 @@ impl Controller for Pid {
     fn torque(
         &mut self,
         _t: f64,
-        q: &[f64],
-        qd: &[f64],
+        sensed: &Sensed<'_>,
         reference: &Reference,
         z: &[f64],
         tau: &mut [f64],
         zdot: &mut [f64],
     ) -> Result<()> {
+        let (q, qd) = (sensed.q, sensed.qd);
         let n = self.gains.len();
         check_io(n, n, q, qd, reference, z, tau, zdot)?;
         self.gains.servo(q, qd, reference, z, tau, zdot);
@@ -430,7 +430,7 @@ impl Controller for Pid {
 /// let mut law = PdGravity::new(puma.clone(), JointGains::critical(6, 5.0).unwrap()).unwrap();
 /// let q = [0.0, -0.5, 0.3, 0.0, 0.2, 0.0];
 /// let mut tau = [0.0; 6];
-/// law.torque(0.0, &q, &[0.0; 6], &Reference::at_rest(&q, Pose::identity()), &[], &mut tau, &mut []).unwrap();
+/// law.torque(0.0, &Sensed::joints(&q, &[0.0; 6]), &Reference::at_rest(&q, Pose::identity()), &[], &mut tau, &mut []).unwrap();
 /// assert!(tau[1].abs() > 1.0); // on the reference, only gravity is left
 /// ```
 #[derive(Debug, Clone)]
@@ -473,13 +473,13 @@ impl Controller for PdGravity {
     fn torque(
         &mut self,
         _t: f64,
-        q: &[f64],
-        qd: &[f64],
+        sensed: &Sensed<'_>,
         reference: &Reference,
         z: &[f64],
         tau: &mut [f64],
         zdot: &mut [f64],
     ) -> Result<()> {
+        let (q, qd) = (sensed.q, sensed.qd);
         check_io(self.model.dof(), 0, q, qd, reference, z, tau, zdot)?;
         let g = gravity(&self.model, &mut self.ws, q, None)?; // Ĝ(q)
         self.gains.servo(q, qd, reference, &[], tau, &mut []);
@@ -519,7 +519,7 @@ impl Controller for PdGravity {
 /// let (q, qd) = ([0.3, 0.8], [0.1, -0.2]);
 /// let reference = Reference::at_rest(&[0.5, 0.5], Pose::identity());
 /// let mut tau = [0.0; 2];
-/// ct.torque(0.0, &q, &qd, &reference, &[], &mut tau, &mut []).unwrap();
+/// ct.torque(0.0, &Sensed::joints(&q, &qd), &reference, &[], &mut tau, &mut []).unwrap();
 /// // The plant then accelerates as τ′ = Kp e + Kv ė.
 /// let mut ws = DynamicsWorkspace::new(&arm);
 /// let options = DynamicsOptions { friction: true, armature: true, ..Default::default() };
@@ -597,13 +597,13 @@ impl Controller for ComputedTorque {
     fn torque(
         &mut self,
         _t: f64,
-        q: &[f64],
-        qd: &[f64],
+        sensed: &Sensed<'_>,
         reference: &Reference,
         z: &[f64],
         tau: &mut [f64],
         zdot: &mut [f64],
     ) -> Result<()> {
+        let (q, qd) = (sensed.q, sensed.qd);
         check_io(self.model.dof(), self.state_len(), q, qd, reference, z, tau, zdot)?;
         // τ′ = Kp e + Kv ė + Ki z, then + q̈_d  (Craig eq. 10.10)
         self.gains.servo(q, qd, reference, z, &mut self.servo, zdot);

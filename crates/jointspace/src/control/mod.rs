@@ -46,6 +46,11 @@ pub struct Reference {
     pub twist: Vector6<f64>,
     /// [a; α]_d: the tool's classical acceleration, world axes at the tool origin.
     pub acceleration: Vector6<f64>,
+    /// F_d = [f; n]_d: the wrench the tool is to exert on the environment (the course's f_d),
+    /// N and N·m, world axes, moment about the tool origin; zero for pure motion.
+    pub wrench: Vector6<f64>,
+    /// Ḟ_d: its rate of change, N/s and N·m/s (zero where the command is constant).
+    pub wrench_rate: Vector6<f64>,
 }
 
 impl Reference {
@@ -59,7 +64,30 @@ impl Reference {
             pose,
             twist: Vector6::zeros(),
             acceleration: Vector6::zeros(),
+            wrench: Vector6::zeros(),
+            wrench_rate: Vector6::zeros(),
         }
+    }
+}
+
+/// What the controller senses at one instant: the joint state through the joint sensors and,
+/// with a wrench sensor, the tool wrench.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sensed<'a> {
+    /// Sensed q, rad or m, length n.
+    pub q: &'a [f64],
+    /// Sensed q̇, rad/s or m/s, length n.
+    pub qd: &'a [f64],
+    /// The wrench sensor's reading (noisy and filtered, as [`crate::drives::WrenchSensor`]
+    /// makes it): the wrench the tool exerts on the environment, [f; n] in N and N·m, world
+    /// axes, moment about the tool origin; `None` without a sensor.
+    pub wrench: Option<Vector6<f64>>,
+}
+
+impl<'a> Sensed<'a> {
+    /// The joint state alone (no wrench sensor).
+    pub fn joints(q: &'a [f64], qd: &'a [f64]) -> Sensed<'a> {
+        Sensed { q, qd, wrench: None }
     }
 }
 
@@ -78,14 +106,14 @@ pub trait Controller: Send {
     fn check(&self, model: &Model) -> Result<()>;
 
     /// Writes the joint torques `tau` (N·m or N, length n) and the derivative `zdot` of the
-    /// controller state (length [`Controller::state_len`]) at time `t` (s), from the sensed
-    /// `q`, `qd` (length n), the `reference` and the state `z`.
+    /// controller state (length [`Controller::state_len`]) at time `t` (s), from what is
+    /// `sensed` (q, q̇ of length n; the wrench if [`Controller::reads_wrench`]), the
+    /// `reference` and the state `z`.
     #[allow(clippy::too_many_arguments)]
     fn torque(
         &mut self,
         t: f64,
-        q: &[f64],
-        qd: &[f64],
+        sensed: &Sensed<'_>,
         reference: &Reference,
         z: &[f64],
         tau: &mut [f64],
@@ -106,5 +134,10 @@ pub trait Controller: Send {
     /// a joint-space law says no, and the simulator then skips their forward kinematics.
     fn reads_tool_reference(&self) -> bool {
         true
+    }
+
+    /// Whether the law reads [`Sensed::wrench`]; the simulator then requires a wrench sensor.
+    fn reads_wrench(&self) -> bool {
+        false
     }
 }

@@ -40,15 +40,27 @@ pub struct SimLog {
     pub state_len: usize,
     /// Controller state z: K × `state_len`.
     pub z: Vec<f64>,
+    /// Number of contact points P ([`crate::sim::SimOptions::contact_points`]).
+    pub points: usize,
+    /// Force each contact point exerts on the surfaces (the course's f_e; summed over the
+    /// planes it touches), world axes, N: K × 3P.
+    pub contact_force: Vec<f64>,
+    /// Whether each contact point touches a surface (1.0) or not (0.0): K × P.
+    pub in_contact: Vec<f64>,
+    /// The wrench sensor's reading (zero without one), N and N·m, world axes: K × 6.
+    pub wrench: Vec<f64>,
+    /// The commanded wrench F_d: K × 6.
+    pub wrench_ref: Vec<f64>,
     /// What happened besides the samples: saturations (torque, current, voltage, velocity) with
     /// the first time each occurred, and what the controller reports.
     pub notes: Vec<String>,
 }
 
 impl SimLog {
-    /// An empty log for `dof` joints and a controller state of `state_len`, with room for
+    /// An empty log for `dof` joints, a controller state of `state_len` and `points` contact
+    /// points, with room for
     /// `rows` samples (no reallocation while a run logs at most that many).
-    pub fn with_capacity(dof: usize, state_len: usize, rows: usize) -> SimLog {
+    pub fn with_capacity(dof: usize, state_len: usize, points: usize, rows: usize) -> SimLog {
         let per = |width: usize| Vec::with_capacity(rows * width);
         SimLog {
             dof,
@@ -68,6 +80,11 @@ impl SimLog {
             tau_command: per(dof),
             state_len,
             z: per(state_len),
+            points,
+            contact_force: per(3 * points),
+            in_contact: per(points),
+            wrench: per(6),
+            wrench_ref: per(6),
             notes: Vec::new(),
         }
     }

@@ -3,7 +3,9 @@
 
 use nalgebra::{DVector, Vector6};
 
-use crate::drives::Sensor;
+use super::contact::{ContactPoint, Plane};
+use crate::drives::{Sensor, WrenchSensor};
+use crate::error::{Error, Result};
 use crate::ik::IkOptions;
 use crate::trajectory::{CartesianPath, JointTrajectory};
 
@@ -69,6 +71,81 @@ pub enum Disturbance {
     },
 }
 
+/// The commanded wrench F_d(t) the tool is to exert on the environment (N, N·m, world axes,
+/// moment about the tool origin): linear between knots, held before the first and after the
+/// last; the default is zero (pure motion).
+///
+/// ```
+/// use jointspace::sim::WrenchProfile;
+/// use nalgebra::Vector6;
+/// let press = Vector6::new(0.0, 0.0, -10.0, 0.0, 0.0, 0.0);
+/// let ramp = WrenchProfile::piecewise_linear(vec![0.0, 0.5], vec![Vector6::zeros(), press]).unwrap();
+/// let (f, rate) = ramp.at(0.25);
+/// assert!((f.z + 5.0).abs() < 1e-12 && (rate.z + 20.0).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct WrenchProfile {
+    times: Vec<f64>,
+    values: Vec<Vector6<f64>>,
+}
+
+impl WrenchProfile {
+    /// The same wrench at all times.
+    pub fn constant(value: Vector6<f64>) -> WrenchProfile {
+        WrenchProfile {
+            times: vec![0.0],
+            values: vec![value],
+        }
+    }
+
+    /// Knots (tᵢ, Fᵢ): times strictly increasing and finite, as many wrenches as times (≥ 1).
+    pub fn piecewise_linear(times: Vec<f64>, values: Vec<Vector6<f64>>) -> Result<WrenchProfile> {
+        if times.is_empty() || times.len() != values.len() {
+            return Err(Error::invalid_argument(
+                "wrench_reference",
+                format!(
+                    "needs as many wrenches as times, at least one; got {} times and {} wrenches",
+                    times.len(),
+                    values.len()
+                ),
+            ));
+        }
+        crate::error::check_finite("wrench_reference times", &times)?;
+        for v in &values {
+            crate::error::check_finite("wrench_reference wrenches", v.as_slice())?;
+        }
+        if let Some(k) = times.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(Error::invalid_argument(
+                "wrench_reference",
+                format!(
+                    "times must increase strictly; time {} ({} s) is not after time {} ({} s)",
+                    k + 2,
+                    times[k + 1],
+                    k + 1,
+                    times[k]
+                ),
+            ));
+        }
+        Ok(WrenchProfile { times, values })
+    }
+
+    /// (F_d, Ḟ_d) at time `t` (s).
+    pub fn at(&self, t: f64) -> (Vector6<f64>, Vector6<f64>) {
+        let (times, values) = (&self.times, &self.values);
+        match times.len() {
+            0 => (Vector6::zeros(), Vector6::zeros()),
+            _ if t <= times[0] => (values[0], Vector6::zeros()),
+            len if t >= times[len - 1] => (values[len - 1], Vector6::zeros()),
+            _ => {
+                let k = times.partition_point(|&ti| ti <= t) - 1;
+                let span = times[k + 1] - times[k];
+                let rate = (values[k + 1] - values[k]) / span;
+                (values[k] + rate * (t - times[k]), rate)
+            }
+        }
+    }
+}
+
 /// Everything about a run besides the plant, the controller and the reference.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimOptions {
@@ -106,6 +183,14 @@ pub struct SimOptions {
     /// q̈_d are solved on (set `[true, true, false, false, false, false]` for a planar arm's
     /// x, y).
     pub ik: IkOptions,
+    /// The surfaces the arm can touch (none: free space).
+    pub surfaces: Vec<Plane>,
+    /// The points on the arm checked against every surface (default: the tool point).
+    pub contact_points: Vec<ContactPoint>,
+    /// The tool's force/torque sensor, which controllers that read a wrench need.
+    pub wrench_sensor: Option<WrenchSensor>,
+    /// The commanded wrench F_d(t), handed to the controller in [`crate::control::Reference`].
+    pub wrench_reference: WrenchProfile,
 }
 
 impl Default for SimOptions {
@@ -128,6 +213,10 @@ impl Default for SimOptions {
                 max_restarts: 0,
                 ..IkOptions::default()
             },
+            surfaces: Vec::new(),
+            contact_points: vec![ContactPoint::Tool],
+            wrench_sensor: None,
+            wrench_reference: WrenchProfile::default(),
         }
     }
 }

@@ -45,6 +45,8 @@ pub(crate) struct ReferenceEval {
     /// The previous q_d of a Cartesian reference: the next IK's seed.
     seed: Vec<f64>,
     mask: [bool; 6],
+    /// The commanded wrench F_d(t).
+    wrench: super::options::WrenchProfile,
     /// Whether the tool fields are wanted (the controller reads them); without, a joint
     /// reference skips its forward kinematics.
     tool: bool,
@@ -87,6 +89,7 @@ impl ReferenceEval {
             ik,
             seed: q_seed.to_vec(),
             mask: options.ik.mask,
+            wrench: options.wrench_reference.clone(),
             tool,
         })
     }
@@ -125,6 +128,7 @@ impl ReferenceEval {
             }
             ReferenceSource::Cartesian(path) => self.joints_from_tool(model, path, t)?,
         }
+        (self.current.wrench, self.current.wrench_rate) = self.wrench.at(t);
         self.t_last = t;
         Ok(&self.current)
     }

@@ -40,11 +40,12 @@ use std::sync::Arc;
 use nalgebra::Vector6;
 use rayon::prelude::*;
 
+use super::contact::ArmContacts;
 use super::integrator::Rk4;
 use super::log::SimLog;
 use super::options::{Disturbance, DisturbanceKind, Integrator, ReferenceSource, SimOptions};
 use super::reference::ReferenceEval;
-use crate::control::Controller;
+use crate::control::{Controller, Sensed};
 use crate::data::Data;
 use crate::drives::{Gaussian, SampleHold};
 use crate::dynamics::{
@@ -80,7 +81,7 @@ pub struct SimCase {
 /// torque or q̈, with its time).
 ///
 /// ```
-/// use jointspace::control::{Controller, Reference};
+/// use jointspace::control::{Controller, Reference, Sensed};
 /// use jointspace::sim::{simulate, ReferenceSource, SimOptions};
 /// use jointspace::{Model, Result, model::zoo};
 /// // A PD law τ = kp e − kv q̇ on a planar arm in the horizontal plane (no gravity torque).
@@ -89,8 +90,9 @@ pub struct SimCase {
 /// impl Controller for Pd {
 ///     fn name(&self) -> &'static str { "pd" }
 ///     fn check(&self, _: &Model) -> Result<()> { Ok(()) }
-///     fn torque(&mut self, _t: f64, q: &[f64], qd: &[f64], r: &Reference, _z: &[f64],
+///     fn torque(&mut self, _t: f64, sensed: &Sensed<'_>, r: &Reference, _z: &[f64],
 ///               tau: &mut [f64], _zdot: &mut [f64]) -> Result<()> {
+///         let (q, qd) = (sensed.q, sensed.qd);
 ///         for j in 0..q.len() { tau[j] = 100.0 * (r.q[j] - q[j]) - 20.0 * qd[j]; }
 ///         Ok(())
 ///     }
@@ -204,7 +206,8 @@ impl Plan {
             ));
         }
         let rows = steps / options.log_every + 2;
-        let width = 1 + 10 * n + 16 + 1 + nz;
+        let points = options.contact_points.len();
+        let width = 1 + 10 * n + 16 + 1 + nz + 4 * points + 12;
         if rows.saturating_mul(width) > MAX_LOG_VALUES {
             return Err(Error::invalid_argument(
                 "log_every",
@@ -221,6 +224,7 @@ impl Plan {
             check_vector("qd0", qd0.as_slice(), n)?;
         }
         check_sensors(plant, options)?;
+        check_contacts(plant, controller, options)?;
         check_disturbances(n, options)?;
         for (i, joint) in plant.joints().iter().enumerate() {
             if let Some(motor) = &joint.drive.motor {
@@ -279,6 +283,25 @@ fn check_sensors(plant: &Model, options: &SimOptions) -> Result<()> {
         if let Some(s) = sensor {
             s.check(&joint_label(i, &plant.joints()[i].name))?;
         }
+    }
+    Ok(())
+}
+
+fn check_contacts(plant: &Model, controller: &dyn Controller, options: &SimOptions) -> Result<()> {
+    for point in &options.contact_points {
+        point.check(plant)?;
+    }
+    if let Some(sensor) = &options.wrench_sensor {
+        sensor.check()?;
+    }
+    if controller.reads_wrench() && options.wrench_sensor.is_none() {
+        return Err(Error::invalid_argument(
+            "wrench_sensor",
+            format!(
+                "the {} controller reads the tool wrench; give the run a wrench sensor",
+                controller.name()
+            ),
+        ));
     }
     Ok(())
 }
@@ -390,6 +413,11 @@ struct Loop<'a> {
     /// Joint disturbance torques and the tool wrench (world axes, on the tool) of this step.
     joint_disturbance: Vec<f64>,
     tool_wrench: Option<Vector6<f64>>,
+    /// The contacts at the last evaluation, and their joint torques Jₚᵀ f (length n).
+    contacts: ArmContacts,
+    contact_tau: Vec<f64>,
+    /// The wrench sensor's reading the controller sees (`None` without a sensor).
+    wrench_s: Option<Vector6<f64>>,
     /// Digital sensing: the hold with delay over [q_s, q̇_s] (2n), the sample being pushed and
     /// the previous sensed q for backward differences.
     hold: SampleHold,
@@ -443,6 +471,9 @@ impl<'a> Loop<'a> {
             voltage: vec![0.0; n],
             joint_disturbance: vec![0.0; n],
             tool_wrench: None,
+            contacts: ArmContacts::new(options.contact_points.len()),
+            contact_tau: vec![0.0; n],
+            wrench_s: options.wrench_sensor.map(|_| Vector6::zeros()),
             hold: SampleHold::new(2 * n, plan.delay),
             sample: vec![0.0; 2 * n],
             previous_q: vec![0.0; n],
@@ -481,7 +512,7 @@ impl<'a> Loop<'a> {
             rows,
             ..
         } = self.plan;
-        let mut log = SimLog::with_capacity(n, nz, rows);
+        let mut log = SimLog::with_capacity(n, nz, self.options.contact_points.len(), rows);
         let mut x = self.initial_state()?;
         let mut rk4 = Rk4::new(x.len());
         let mut dx = vec![0.0; x.len()];
@@ -595,10 +626,20 @@ impl<'a> Loop<'a> {
         let held = self.hold.push(&self.sample);
         self.q_s.copy_from_slice(&held[..n]);
         self.qd_s.copy_from_slice(&held[n..]);
+        self.evaluate_contacts(&x[..n], &x[n..2 * n])?;
+        if let (Some(sensor), Some(y)) = (&self.options.wrench_sensor, self.wrench_s.as_mut()) {
+            let u = self.contacts.tool_wrench - self.tool_wrench.unwrap_or_else(Vector6::zeros);
+            sensor.sample(y, &u, period, &mut self.sensor_noise);
+        }
         let r = self.reference.at(self.plant, self.source, t)?;
         let z = &x[2 * n..2 * n + nz];
+        let sensed = Sensed {
+            q: &self.q_s,
+            qd: &self.qd_s,
+            wrench: self.wrench_s,
+        };
         self.controller
-            .torque(t, &self.q_s, &self.qd_s, r, z, &mut self.tau_cmd, &mut self.zdot)?;
+            .torque(t, &sensed, r, z, &mut self.tau_cmd, &mut self.zdot)?;
         check_command(self.plant, t, &self.tau_cmd, &self.zdot)?;
         for (zk, dz) in x[2 * n..2 * n + nz].iter_mut().zip(&self.zdot) {
             *zk += period * dz; // z(k+1) = z(k) + T ż(k)
@@ -653,17 +694,27 @@ impl<'a> Loop<'a> {
         let Plan { n, nz, .. } = self.plan;
         let (q, qd) = (&x[..n], &x[n..2 * n]);
         check_state(self.plant, t, q, qd)?;
+        self.evaluate_contacts(q, qd)?;
         if self.plan.control_every.is_none() {
             self.sense_continuous(q, qd);
+            if let (Some(sensor), Some(y)) = (&self.options.wrench_sensor, self.wrench_s.as_mut()) {
+                let u = self.contacts.tool_wrench - self.tool_wrench.unwrap_or_else(Vector6::zeros);
+                sensor.sample(y, &u, f64::INFINITY, &mut self.sensor_noise); // unfiltered for now
+            }
             let r = self.reference.at(self.plant, self.source, t)?;
             let z = &x[2 * n..2 * n + nz];
+            let sensed = Sensed {
+                q: &self.q_s,
+                qd: &self.qd_s,
+                wrench: self.wrench_s,
+            };
             self.controller
-                .torque(t, &self.q_s, &self.qd_s, r, z, &mut self.tau_cmd, &mut self.zdot)?;
+                .torque(t, &sensed, r, z, &mut self.tau_cmd, &mut self.zdot)?;
             check_command(self.plant, t, &self.tau_cmd, &self.zdot)?;
         }
         self.apply_drives(t, qd, &x[2 * n + nz..]);
         for j in 0..n {
-            self.tau_total[j] = self.tau_applied[j] + self.joint_disturbance[j];
+            self.tau_total[j] = self.tau_applied[j] + self.joint_disturbance[j] + self.contact_tau[j];
         }
         let wrench = match self.tool_wrench {
             Some(w) => Some(self.wrench_on_environment(q, &w)?),
@@ -696,6 +747,24 @@ impl<'a> Loop<'a> {
             dx[2 * n..2 * n + nz].fill(0.0);
         }
         dx[2 * n + nz..].fill(0.0); // currents advance by their exact step, not here
+        Ok(())
+    }
+
+    /// The surfaces' forces on the contact points at (`q`, `qd`) and their joint torques.
+    fn evaluate_contacts(&mut self, q: &[f64], qd: &[f64]) -> Result<()> {
+        self.contact_tau.fill(0.0);
+        if self.options.surfaces.is_empty() {
+            return Ok(());
+        }
+        forward_kinematics(self.plant, &mut self.data, q)?;
+        self.contacts.evaluate(
+            self.plant,
+            &self.data,
+            qd,
+            &self.options.contact_points,
+            &self.options.surfaces,
+            &mut self.contact_tau,
+        );
         Ok(())
     }
 
@@ -809,6 +878,7 @@ impl<'a> Loop<'a> {
         log.qd_ref.extend_from_slice(r.qd.as_slice());
         log.qdd_ref.extend_from_slice(r.qdd.as_slice());
         log.error.extend(r.q.iter().zip(q).map(|(d, a)| d - a));
+        let r_wrench = r.wrench;
         forward_kinematics(self.plant, &mut self.data, q)?;
         let h = self.data.tool_pose.to_homogeneous();
         for row in 0..4 {
@@ -816,6 +886,13 @@ impl<'a> Loop<'a> {
                 log.pose.push(h[(row, col)]);
             }
         }
+        for (force, &touching) in self.contacts.on_surfaces.iter().zip(&self.contacts.touching) {
+            log.contact_force.extend_from_slice(force.as_slice());
+            log.in_contact.push(if touching { 1.0 } else { 0.0 });
+        }
+        log.wrench
+            .extend_from_slice(self.wrench_s.unwrap_or_else(Vector6::zeros).as_slice());
+        log.wrench_ref.extend_from_slice(r_wrench.as_slice());
         log.energy.push(self.energy(q, qd)?);
         Ok(())
     }

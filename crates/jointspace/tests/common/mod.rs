@@ -223,8 +223,7 @@ impl jointspace::control::Controller for Constant {
     fn torque(
         &mut self,
         _: f64,
-        _: &[f64],
-        _: &[f64],
+        _: &jointspace::control::Sensed<'_>,
         _: &jointspace::control::Reference,
         _: &[f64],
         tau: &mut [f64],
