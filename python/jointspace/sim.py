@@ -8,10 +8,18 @@ continuous (evaluated at every integrator stage, as the course's analysis assume
 
 A controller is one of ``jointspace.control``'s (``PD``, ``PID``, ``PDGravity``,
 ``ComputedTorque``, ``InverseJacobianControl``, ``TransposeJacobianControl``,
-``CartesianComputedTorque``) or any object with ``torque(t, q, qd, ref) -> tau``; ``ref`` is a
-dict of the reference's ``q``, ``qd``, ``qdd`` (n,), ``pose`` (4, 4), ``twist`` and
-``acceleration`` (6,). A Python controller runs the loop with the GIL held and costs a Python
-call per evaluation: expect it to be about 100 times slower than a built-in one.
+``CartesianComputedTorque``, and the force controllers) or any object with
+``torque(t, q, qd, ref) -> tau``; ``ref`` is a dict of the reference's ``q``, ``qd``, ``qdd``
+(n,), ``pose`` (4, 4), ``twist``, ``acceleration``, ``wrench`` and ``wrench_rate`` (6,). An
+object with ``reads_wrench = True`` is called ``torque(t, q, qd, ref, wrench)`` with the wrench
+sensor's reading. A Python controller runs the loop with the GIL held and costs a Python call
+per evaluation: expect it to be about 100 times slower than a built-in one.
+
+The environment (Craig §11.2): ``surfaces`` are :class:`Plane` s, unilateral springs and
+dampers with friction; contact is looked for at the tool point and at any named frames in
+``contact_points``. A :class:`WrenchSensor` at the tool gives force controllers their reading,
+noisy and filtered. Every force here is the one the arm exerts on the environment (the
+course's f_e), world axes, moments about the tool origin; ``wrench_reference`` commands it.
 """
 
 from __future__ import annotations
@@ -28,7 +36,10 @@ from . import _core
 from .control.metrics import step_info
 from .exceptions import JointspaceError, ShapeError
 
-__all__ = ["Disturbance", "SimResult", "simulate", "simulate_batch"]
+Plane = _core.Plane
+WrenchSensor = _core.WrenchSensor
+
+__all__ = ["Disturbance", "Plane", "SimResult", "WrenchSensor", "simulate", "simulate_batch"]
 
 _INTEGRATORS = ("rk4", "semi-implicit-euler")
 
@@ -79,6 +90,11 @@ class SimResult:
     one); ``x`` (K, 4, 4) the tool pose; ``q_ref`` (K, n) the joint reference; ``error`` (K, n)
     = q_ref − q; ``energy`` (K,) kinetic + potential, J; ``notes``: what the controller
     reported (e.g. how near a singularity it came).
+
+    Contact: ``contact_force`` (K, P, 3) the force each of the P contact points
+    (``contact_points``, the tool first by default) exerts on the surfaces, world axes, N;
+    ``in_contact`` (K, P) bool; ``wrench`` (K, 6) the wrench sensor's reading (zero without
+    one); ``wrench_ref`` (K, 6) the commanded wrench.
     """
 
     t: np.ndarray
@@ -92,12 +108,19 @@ class SimResult:
     q_ref: np.ndarray
     error: np.ndarray
     energy: np.ndarray
+    contact_force: np.ndarray
+    in_contact: np.ndarray
+    wrench: np.ndarray
+    wrench_ref: np.ndarray
     notes: list[str] = field(default_factory=list)
+    contact_points: list[str] = field(default_factory=list)
     joint_names: list[str] = field(default_factory=list)
     title: str = ""
 
     @classmethod
-    def _from_core(cls, log: dict[str, Any], joint_names: list[str], title: str) -> SimResult:
+    def _from_core(
+        cls, log: dict[str, Any], joint_names: list[str], title: str, contact_points: list[str]
+    ) -> SimResult:
         arrays = {
             name: np.asarray(log[name]) for name in ("t", "q", "qd", "qdd", "tau", "current", "voltage")
         }
@@ -107,7 +130,12 @@ class SimResult:
             q_ref=np.asarray(log["q_ref"]),
             error=np.asarray(log["error"]),
             energy=np.asarray(log["energy"]),
+            contact_force=np.asarray(log["contact_force"]).reshape(len(log["t"]), -1, 3),
+            in_contact=np.asarray(log["in_contact"]) > 0.5,
+            wrench=np.asarray(log["wrench"]),
+            wrench_ref=np.asarray(log["wrench_ref"]),
             notes=list(log["notes"]),
+            contact_points=contact_points,
             joint_names=joint_names,
             title=title,
         )
@@ -132,8 +160,14 @@ class SimResult:
         info = [step_info(self.t, moves[:, j], finals[j]) for j in range(self.n)]
         return info if joint is None else info[joint]
 
+    @property
+    def touched(self) -> bool:
+        """Whether any contact point touched a surface during the run."""
+        return bool(self.in_contact.any())
+
     def plot(self, path: str | Path | None = None, **kwargs: Any) -> Any:
-        """Tracking error, torques and motor currents against t (``jointspace.plot.sim``)."""
+        """Tracking error, torques and motor currents against t, and with contact the contact
+        force, the sensed wrench and the command (``jointspace.plot.sim``)."""
         from .plot.sim import plot_sim
 
         return plot_sim(self, path, **kwargs)
@@ -173,6 +207,10 @@ def _options(
     log_every: int,
     seed: int,
     mask: Sequence[bool] | None,
+    surfaces: Sequence[Any] = (),
+    contact_points: Sequence[str] | None = None,
+    wrench_sensor: Any = None,
+    wrench_reference: Any = None,
 ) -> dict[str, Any]:
     if integrator not in _INTEGRATORS:
         raise JointspaceError(f"integrator must be one of {', '.join(_INTEGRATORS)}, got {integrator!r}")
@@ -191,7 +229,43 @@ def _options(
         "log_every": int(log_every),
         "seed": int(seed),
         "mask": None if mask is None else [bool(m) for m in mask],
+        "surfaces": list(surfaces),
+        "contact_points": _contact_points(contact_points),
+        "wrench_sensor": wrench_sensor,
+        "wrench_reference": _wrench_reference(wrench_reference),
     }
+
+
+def _contact_points(points: Sequence[str] | None) -> list[str]:
+    """The contact points by name: ``"tool"`` and named frames; the tool alone by default."""
+    if points is None:
+        return ["tool"]
+    if isinstance(points, str):
+        return [points]
+    return [str(p) for p in points]
+
+
+def _wrench_reference(spec: Any) -> tuple[list[float], list[list[float]]] | None:
+    """``None`` (zero), a constant wrench (6,), or knots ``(times (k,), wrenches (k, 6))``,
+    linear in between and held outside."""
+    if spec is None:
+        return None
+    if isinstance(spec, tuple) and len(spec) == 2:
+        times = np.atleast_1d(np.asarray(spec[0], dtype=float))
+        wrenches = np.asarray(spec[1], dtype=float)
+        if wrenches.shape != (times.size, 6):
+            raise ShapeError(
+                f"wrench_reference knots: {times.size} times need wrenches of shape ({times.size}, 6), "
+                f"got {wrenches.shape}"
+            )
+        return [float(t) for t in times], wrenches.tolist()
+    wrench = np.asarray(spec, dtype=float)
+    if wrench.shape != (6,):
+        raise ShapeError(
+            f"wrench_reference must be a wrench [fx, fy, fz, nx, ny, nz] of shape (6,) or knots "
+            f"(times, wrenches), got shape {wrench.shape}"
+        )
+    return [0.0], [wrench.tolist()]
 
 
 def _title(robot: _core.Model, controller: Any) -> str:
@@ -217,6 +291,10 @@ def simulate(
     log_every: int = 1,
     seed: int = 0,
     mask: Sequence[bool] | None = None,
+    surfaces: Sequence[Any] = (),
+    contact_points: Sequence[str] | None = None,
+    wrench_sensor: Any = None,
+    wrench_reference: Any = None,
 ) -> SimResult:
     """Simulates ``robot`` (the plant) under ``controller`` following ``reference`` for ``tf`` s.
 
@@ -230,7 +308,11 @@ def simulate(
     sequence of :class:`Disturbance`. ``limit_torque``/``limit_velocity`` clamp to the joint
     limits. ``log_every``: log every k-th step. ``seed``: of every noise source. ``mask``: for a
     Cartesian reference, the task rows [x, y, z, ωx, ωy, ωz] its joint reference follows (see
-    ``control.task_mask``; default all six).
+    ``control.task_mask``; default all six). ``surfaces``: :class:`Plane` s the arm can touch;
+    ``contact_points``: where contact is looked for, ``"tool"`` and named frames (default the
+    tool). ``wrench_sensor``: a :class:`WrenchSensor` at the tool (force controllers need one).
+    ``wrench_reference``: the wrench the tool is to exert on the environment (world axes), a
+    constant (6,) or knots ``(times, wrenches)``.
     """
     options = _options(
         robot,
@@ -246,9 +328,15 @@ def simulate(
         log_every,
         seed,
         mask,
+        surfaces,
+        contact_points,
+        wrench_sensor,
+        wrench_reference,
     )
     log = _core.simulate(robot, controller, _reference(robot, reference), _vector(q0), _vector(qd0), options)
-    return SimResult._from_core(log, list(robot.joint_names), _title(robot, controller))
+    return SimResult._from_core(
+        log, list(robot.joint_names), _title(robot, controller), options["contact_points"]
+    )
 
 
 def simulate_batch(
@@ -292,6 +380,10 @@ def simulate_batch(
         options.pop("log_every", 1),
         options.pop("seed", 0),
         options.pop("mask", None),
+        options.pop("surfaces", ()),
+        options.pop("contact_points", None),
+        options.pop("wrench_sensor", None),
+        options.pop("wrench_reference", None),
     )
     if options:
         raise TypeError(f"simulate_batch got unexpected keyword arguments: {', '.join(sorted(options))}")
@@ -307,7 +399,7 @@ def simulate_batch(
     ]
     logs = _core.simulate_batch(cases, opts)
     return [
-        SimResult._from_core(log, list(plant.joint_names), _title(plant, law))
+        SimResult._from_core(log, list(plant.joint_names), _title(plant, law), opts["contact_points"])
         for log, plant, law in zip(logs, plants, laws, strict=True)
     ]
 

@@ -294,10 +294,12 @@ impl PyCartesianComputedTorque {
 }
 
 /// A Python object with `torque(t, q, qd, ref) -> tau` as a controller (slow: a Python call
-/// per evaluation, with the GIL held for the whole run).
+/// per evaluation, with the GIL held for the whole run); one with a true `reads_wrench`
+/// attribute gets the sensed wrench too: `torque(t, q, qd, ref, wrench)`.
 pub struct PythonController {
     object: Py<PyAny>,
     n: usize,
+    reads_wrench: bool,
     /// The exception the object raised, re-raised when the run stops.
     pub raised: Arc<Mutex<Option<PyErr>>>,
 }
@@ -311,9 +313,14 @@ impl PythonController {
                 object.get_type().name()?
             )));
         }
+        let reads_wrench = match object.getattr_opt("reads_wrench")? {
+            Some(flag) => flag.is_truthy()?,
+            None => false,
+        };
         Ok(PythonController {
             object: object.clone().unbind(),
             n,
+            reads_wrench,
             raised: Arc::new(Mutex::new(None)),
         })
     }
@@ -322,8 +329,7 @@ impl PythonController {
         &self,
         py: Python<'_>,
         t: f64,
-        q: &[f64],
-        qd: &[f64],
+        sensed: &Sensed<'_>,
         r: &Reference,
         tau: &mut [f64],
     ) -> PyResult<()> {
@@ -339,15 +345,20 @@ impl PythonController {
             "acceleration",
             PyArray1::from_slice(py, r.acceleration.as_slice()),
         )?;
-        let out = self.object.bind(py).call_method1(
-            "torque",
-            (
-                t,
-                PyArray1::from_slice(py, q),
-                PyArray1::from_slice(py, qd),
-                reference,
-            ),
-        )?;
+        reference.set_item("wrench", PyArray1::from_slice(py, r.wrench.as_slice()))?;
+        reference.set_item("wrench_rate", PyArray1::from_slice(py, r.wrench_rate.as_slice()))?;
+        let (q, qd) = (
+            PyArray1::from_slice(py, sensed.q),
+            PyArray1::from_slice(py, sensed.qd),
+        );
+        let object = self.object.bind(py);
+        let out = match (self.reads_wrench, sensed.wrench) {
+            (true, Some(w)) => object.call_method1(
+                "torque",
+                (t, q, qd, reference, PyArray1::from_slice(py, w.as_slice())),
+            )?,
+            _ => object.call_method1("torque", (t, q, qd, reference))?,
+        };
         let values: Vec<f64> = out.extract().map_err(|_| {
             pyo3::exceptions::PyTypeError::new_err(format!(
                 "controller.torque must return {} numbers",
@@ -383,8 +394,7 @@ impl Controller for PythonController {
         tau: &mut [f64],
         _zdot: &mut [f64],
     ) -> jointspace::Result<()> {
-        let (q, qd) = (sensed.q, sensed.qd);
-        Python::attach(|py| self.call(py, t, q, qd, reference, tau)).map_err(|error| {
+        Python::attach(|py| self.call(py, t, sensed, reference, tau)).map_err(|error| {
             let message = format!("the Python controller raised {error}");
             if let Ok(mut slot) = self.raised.lock() {
                 slot.get_or_insert(error);
@@ -393,10 +403,15 @@ impl Controller for PythonController {
         })
     }
 
+    fn reads_wrench(&self) -> bool {
+        self.reads_wrench
+    }
+
     fn boxed_clone(&self) -> Box<dyn Controller> {
         Box::new(PythonController {
             object: Python::attach(|py| self.object.clone_ref(py)),
             n: self.n,
+            reads_wrench: self.reads_wrench,
             raised: Arc::clone(&self.raised),
         })
     }

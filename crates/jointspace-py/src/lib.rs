@@ -4,6 +4,7 @@
 //! exceptions of `jointspace.exceptions`. No numerics live here.
 
 mod batched;
+mod contact;
 mod control;
 mod convert;
 mod drives;
@@ -35,6 +36,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     spatial::register(m)?;
     trajectory::register(m)?;
     control::register(m)?;
+    contact::register(m)?;
     drives::register(m)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate_batch, m)?)?;

@@ -3,17 +3,19 @@
 
 use std::sync::Arc;
 
-use jointspace::Error;
+use jointspace::{Error, Model};
 use jointspace::control::Controller;
 use jointspace::ik::IkOptions;
 use jointspace::sim::{
-    self, Disturbance, DisturbanceKind, Integrator, ReferenceSource, SimCase, SimLog, SimOptions,
+    self, ContactPoint, Disturbance, DisturbanceKind, Integrator, ReferenceSource, SimCase, SimLog, SimOptions,
+    WrenchProfile,
 };
 use nalgebra::{DVector, Vector6};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
+use crate::contact::{PyPlane, PyWrenchSensor};
 use crate::control::{PyController, PythonController};
 use crate::convert::{IntoPy, to_py_err_in};
 use crate::drives::PySensor;
@@ -66,8 +68,33 @@ fn disturbance(spec: (String, Vec<f64>, String, f64)) -> PyResult<Disturbance> {
     }
 }
 
-/// The run options from the dict `jointspace.sim` builds.
-fn options(d: &Bound<'_, PyDict>, q0: Option<Vec<f64>>, qd0: Option<Vec<f64>>) -> PyResult<SimOptions> {
+/// A contact point by name: `"tool"` or a named frame of `model`.
+fn contact_point(model: &Model, name: &str) -> PyResult<ContactPoint> {
+    if name == "tool" {
+        return Ok(ContactPoint::Tool);
+    }
+    model.frame(name).py()?;
+    let k = model.frames().iter().position(|f| f.name == name).unwrap_or_default();
+    Ok(ContactPoint::Frame(k))
+}
+
+/// The commanded wrench from its Python spec: `(times, wrenches)` knots.
+fn wrench_profile(spec: Option<(Vec<f64>, Vec<[f64; 6]>)>) -> PyResult<WrenchProfile> {
+    match spec {
+        None => Ok(WrenchProfile::default()),
+        Some((times, wrenches)) => {
+            WrenchProfile::piecewise_linear(times, wrenches.into_iter().map(Vector6::from).collect()).py()
+        }
+    }
+}
+
+/// The run options for `model` from the dict `jointspace.sim` builds.
+fn options(
+    model: &Model,
+    d: &Bound<'_, PyDict>,
+    q0: Option<Vec<f64>>,
+    qd0: Option<Vec<f64>>,
+) -> PyResult<SimOptions> {
     let get = |key: &str| -> PyResult<Bound<'_, PyAny>> {
         d.get_item(key)?
             .ok_or_else(|| pyo3::exceptions::PyKeyError::new_err(key.to_owned()))
@@ -126,7 +153,20 @@ fn options(d: &Bound<'_, PyDict>, q0: Option<Vec<f64>>, qd0: Option<Vec<f64>>) -
                 .unwrap_or(defaults.ik.mask),
             ..defaults.ik
         },
-        ..defaults
+        surfaces: get("surfaces")?
+            .extract::<Vec<PyRef<'_, PyPlane>>>()?
+            .iter()
+            .map(|p| p.plane)
+            .collect(),
+        contact_points: get("contact_points")?
+            .extract::<Vec<String>>()?
+            .iter()
+            .map(|name| contact_point(model, name))
+            .collect::<PyResult<_>>()?,
+        wrench_sensor: get("wrench_sensor")?
+            .extract::<Option<PyRef<'_, PyWrenchSensor>>>()?
+            .map(|s| s.sensor),
+        wrench_reference: wrench_profile(get("wrench_reference")?.extract()?)?,
     })
 }
 
@@ -156,6 +196,10 @@ fn log_dict<'py>(py: Python<'py>, log: SimLog) -> PyResult<Bound<'py, PyDict>> {
         d.set_item(name, rows(values, n)?)?;
     }
     d.set_item("z", rows(log.z, log.state_len)?)?;
+    d.set_item("contact_force", rows(log.contact_force, 3 * log.points)?)?;
+    d.set_item("in_contact", rows(log.in_contact, log.points)?)?;
+    d.set_item("wrench", rows(log.wrench, 6)?)?;
+    d.set_item("wrench_ref", rows(log.wrench_ref, 6)?)?;
     d.set_item("notes", log.notes)?;
     Ok(d)
 }
@@ -186,7 +230,7 @@ pub fn simulate<'py>(
     let plant = Arc::clone(&model.model);
     let (mut law, python) = law(controller, plant.dof())?;
     let source = self::reference(reference)?;
-    let opts = self::options(options, q0, qd0)?;
+    let opts = self::options(&plant, options, q0, qd0)?;
     let result = match &python {
         Some(_) => sim::simulate(&plant, law.as_mut(), &source, &opts),
         None => py.detach(|| sim::simulate(&plant, law.as_mut(), &source, &opts)),
@@ -226,7 +270,7 @@ pub fn simulate_batch<'py>(
             plant: Arc::clone(&model.model),
             controller: controller.get().law(),
             reference: self::reference(&reference)?,
-            options: self::options(options, q0, qd0)?,
+            options: self::options(&model.model, options, q0, qd0)?,
         });
     }
     let results = py.detach(|| sim::simulate_batch(batch));
