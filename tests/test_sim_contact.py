@@ -40,14 +40,14 @@ def test_a_mass_hitting_a_wall_follows_solve_ivp_of_the_spring_damper() -> None:
         push = k * x + b * v if x > 0 else 0.0  # the wall pushes back, never pulls
         return [v, -max(push, 0.0) / m]
 
-    peer = solve_ivp(rhs, (0.0, 0.08), [-0.005, v0], t_eval=result.t, rtol=1e-11, atol=1e-13, max_step=1e-5)
-    assert np.abs(result.q[:, 0] - peer.y[0]).max() < 1e-6
-    assert np.abs(result.qd[:, 0] - peer.y[1]).max() < 1e-4
-    touching = (peer.y[0] > 0) & (k * peer.y[0] + b * peer.y[1] > 0)
+    exact = solve_ivp(rhs, (0.0, 0.08), [-0.005, v0], t_eval=result.t, rtol=1e-11, atol=1e-13, max_step=1e-5)
+    assert np.abs(result.q[:, 0] - exact.y[0]).max() < 1e-6
+    assert np.abs(result.qd[:, 0] - exact.y[1]).max() < 1e-4
+    touching = (exact.y[0] > 0) & (k * exact.y[0] + b * exact.y[1] > 0)
     agree = result.in_contact[:, 0] == touching
     assert agree.mean() > 0.99  # only the samples at the switching instants may differ
     force = result.contact_force[:, 0, 0]
-    assert np.abs(force - np.where(touching, k * peer.y[0] + b * peer.y[1], 0.0)).max() < 0.05
+    assert np.abs(force - np.where(touching, k * exact.y[0] + b * exact.y[1], 0.0)).max() < 0.05
     assert result.qd[-1, 0] < 0  # it bounced
 
 
