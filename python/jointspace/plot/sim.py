@@ -21,8 +21,8 @@ def _error_unit(result: Any) -> tuple[np.ndarray, str]:
 
 def plot_sim(result: Any, path: str | Path | None = None, *, figsize: tuple[float, float] = (8.5, 8)) -> Any:
     """Stacked panels against t for a ``SimResult``: joint positions with their reference
-    (dashed), the tracking error e = q_ref − q, the applied torques, and the motor currents when
-    any joint has a motor. A line per joint in one colour across panels. Built on
+    (dashed), the tracking error e = q_ref − q, the applied torques, the motor currents when
+    any joint has a motor, and the contact forces with their command when anything touched. A line per joint in one colour across panels. Built on
     ``matplotlib.figure.Figure`` (no pyplot): headless-safe. Returns the Figure; saves it to
     ``path`` when given."""
     from matplotlib.figure import Figure
@@ -31,7 +31,8 @@ def plot_sim(result: Any, path: str | Path | None = None, *, figsize: tuple[floa
     n = result.n
     names = list(result.joint_names) or [f"joint {j + 1}" for j in range(n)]
     has_current = bool(np.any(np.asarray(result.current) != 0))
-    rows = 4 if has_current else 3
+    has_force = bool(getattr(result, "touched", False) or np.any(getattr(result, "wrench_ref", 0) != 0))
+    rows = 3 + has_current + has_force
     fig = Figure(figsize=(figsize[0], figsize[1] * rows / 4 + 1), layout="constrained")
     axes = fig.subplots(rows, 1, sharex=True)
     colours = [f"C{j % 10}" for j in range(n)]
@@ -51,6 +52,10 @@ def plot_sim(result: Any, path: str | Path | None = None, *, figsize: tuple[floa
         for j in range(n):
             axes[3].plot(t, result.current[:, j], color=colours[j])
         axes[3].set_ylabel("motor current (A)")
+    if has_force:
+        from .contact import draw_forces
+
+        draw_forces(axes[-1], result)
     axes[-1].set_xlabel("t (s)")
     for ax in axes:
         ax.grid(True, alpha=0.3)
