@@ -1,7 +1,7 @@
 //! Cartesian straight-line motion (Craig §7.5–7.7): the tool moves on a line between poses,
 //! its orientation about one fixed axis (axis-angle) or by quaternion slerp, time-scaled by a
 //! cubic, quintic or LSPB profile; multi-segment paths through via poses with parabolic
-//! blends; and the conversion to joint space with the course's three geometric problems
+//! blends; circles at a fixed orientation (a wiping or polishing task); and the conversion to joint space with the course's three geometric problems
 //! detected (§7.7): unreachable intermediate points, high joint rates near singularities, and
 //! start and goal in different solution branches.
 
@@ -99,9 +99,20 @@ enum Kind {
         r0: Rotation3<f64>,
         traj: JointTrajectory,
     },
+    Circle {
+        center: Vector3<f64>,
+        x: Vector3<f64>,
+        y: Vector3<f64>,
+        radius: f64,
+        /// 2π · turns, rad: the angle swept as s goes from 0 to 1.
+        sweep: f64,
+        rotation: Rotation3<f64>,
+        profile: JointTrajectory,
+    },
 }
 
-/// A Cartesian path of the tool: a straight line or straight segments through via poses.
+/// A Cartesian path of the tool: a straight line, straight segments through via poses, or a
+/// circle.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CartesianPath {
     kind: Kind,
@@ -233,9 +244,56 @@ impl CartesianPath {
         })
     }
 
+    /// The circle of `radius` (m, > 0) about `center`'s origin in the plane of its x and y
+    /// axes, run `turns` times (finite, ≠ 0; negative turns run clockwise about its z) in `tf`
+    /// s with the orientation held at `center`'s rotation R_c: with φ(t) = 2π · turns · s(t),
+    /// s by `scaling`,
+    ///
+    /// p = c + r (cos φ x̂ + sin φ ŷ), ṗ = r φ̇ (−sin φ x̂ + cos φ ŷ),
+    /// p̈ = r φ̈ (−sin φ x̂ + cos φ ŷ) − r φ̇² (cos φ x̂ + sin φ ŷ), ω = ω̇ = 0,
+    ///
+    /// (x̂, ŷ the columns of R_c, world frame), starting and ending at c + r x̂ at rest.
+    ///
+    /// ```
+    /// use jointspace::spatial::transl;
+    /// use jointspace::trajectory::{CartesianPath, TimeScaling};
+    /// let center = transl(0.5, 0.0, 0.3);
+    /// let path = CartesianPath::circle(&center, 0.1, 4.0, 1.0, TimeScaling::Quintic).unwrap();
+    /// let half = path.evaluate(2.0).unwrap().pose.translation.vector; // φ = π
+    /// assert!((half - nalgebra::Vector3::new(0.4, 0.0, 0.3)).norm() < 1e-12);
+    /// ```
+    pub fn circle(center: &Pose, radius: f64, tf: f64, turns: f64, scaling: TimeScaling) -> Result<Self> {
+        check_pose("center", center)?;
+        if !(radius.is_finite() && radius > 0.0) {
+            return Err(Error::invalid_argument(
+                "radius",
+                format!("{radius} m must be finite and > 0"),
+            ));
+        }
+        check_duration("tf", tf)?;
+        if !(turns.is_finite() && turns != 0.0) {
+            return Err(Error::invalid_argument(
+                "turns",
+                format!("{turns} must be finite and non-zero (negative runs clockwise)"),
+            ));
+        }
+        let rotation = center.rotation;
+        Ok(CartesianPath {
+            kind: Kind::Circle {
+                center: center.translation.vector,
+                x: rotation.matrix().column(0).into_owned(),
+                y: rotation.matrix().column(1).into_owned(),
+                radius,
+                sweep: std::f64::consts::TAU * turns,
+                rotation,
+                profile: scaling.profile(tf)?,
+            },
+        })
+    }
+
     fn timeline(&self) -> &JointTrajectory {
         match &self.kind {
-            Kind::Line { profile, .. } => profile,
+            Kind::Line { profile, .. } | Kind::Circle { profile, .. } => profile,
             Kind::Via { traj, .. } => traj,
         }
     }
@@ -314,6 +372,27 @@ impl CartesianPath {
                     pose: Pose::from_parts(Translation3::new(x[0], x[1], x[2]), rotation),
                     twist,
                     acceleration,
+                })
+            }
+            Kind::Circle {
+                center,
+                x: ex,
+                y: ey,
+                radius,
+                sweep,
+                rotation,
+                profile,
+            } => {
+                profile.evaluate_into(t, &mut x[..1], &mut xd[..1], &mut xdd[..1], &mut jerk[..1])?;
+                let (phi, phid, phidd) = (sweep * x[0], sweep * xd[0], sweep * xdd[0]); // φ = 2π turns s
+                let radial = ex * phi.cos() + ey * phi.sin();
+                let tangent = ey * phi.cos() - ex * phi.sin();
+                let v = tangent * (radius * phid); // ṗ = r φ̇ t̂
+                let a = tangent * (radius * phidd) - radial * (radius * phid * phid); // p̈ = r φ̈ t̂ − r φ̇² r̂
+                Ok(CartesianState {
+                    pose: Pose::from_parts(Translation3::from(center + radial * *radius), *rotation),
+                    twist: Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0),
+                    acceleration: Vector6::new(a.x, a.y, a.z, 0.0, 0.0, 0.0),
                 })
             }
         }

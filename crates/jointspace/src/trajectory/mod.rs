@@ -8,7 +8,7 @@
 //! | LSPB, one segment: acceleration, velocity or limits (eq. 7.20–7.23) | [`lspb`], [`lspb_velocity`], [`lspb_min_time`] | q, q̇ |
 //! | LSPB through via points (eq. 7.24–7.32), near or through (pseudo) the vias | [`lspb_via`], [`lspb_via_pseudo`] | q, q̇ |
 //! | limit checks: which joint, when | [`check_limits`] | |
-//! | Cartesian straight lines and via poses (§7.5–7.7) | [`CartesianPath`], [`cartesian_to_joint`] | |
+//! | Cartesian straight lines, via poses (§7.5–7.7) and circles | [`CartesianPath`], [`cartesian_to_joint`] | |
 //!
 //! Joint-space methods return a [`JointTrajectory`] (every joint synchronised to one
 //! duration) that samples at any times to a [`Samples`] of q, q̇, q̈ and jerk.
