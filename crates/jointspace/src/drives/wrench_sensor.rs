@@ -71,14 +71,38 @@ impl WrenchSensor {
             Some(fc) => -(-TAU * fc * dt).exp_m1(),
             None => 1.0,
         };
-        for k in 0..6 {
-            let noisy = u[k] + self.noise[k] * rng.sample();
-            y[k] += gain * (noisy - y[k]);
+        let noisy = self.noisy(u, rng);
+        *y += gain * (noisy - *y);
+    }
+
+    /// The filter's input u + noise for the true wrench `u`: one Gaussian draw per component
+    /// scaled by its standard deviation (N, N·m).
+    ///
+    /// ```
+    /// use jointspace::drives::{Gaussian, WrenchSensor};
+    /// use nalgebra::Vector6;
+    /// let exact = WrenchSensor::new(Vector6::zeros(), None).unwrap();
+    /// let u = Vector6::new(1.0, 2.0, 3.0, 0.0, 0.0, 0.0);
+    /// assert_eq!(exact.noisy(&u, &mut Gaussian::new(3)), u);
+    /// ```
+    pub fn noisy(&self, u: &Vector6<f64>, rng: &mut Gaussian) -> Vector6<f64> {
+        let mut out = *u;
+        for (value, sigma) in out.iter_mut().zip(self.noise.iter()) {
+            *value += sigma * rng.sample();
         }
+        out
     }
 
     /// ẏ of the continuous filter at reading `y` and noisy input `u` (per second); without a
     /// filter the reading is the input and has no state.
+    ///
+    /// ```
+    /// use jointspace::drives::WrenchSensor;
+    /// use nalgebra::Vector6;
+    /// let sensor = WrenchSensor::new(Vector6::zeros(), Some(1.0)).unwrap();
+    /// let rate = sensor.rate(&Vector6::zeros(), &Vector6::repeat(1.0)).unwrap();
+    /// assert!((rate.x - std::f64::consts::TAU).abs() < 1e-15); // ẏ = 2π f_c (u − y)
+    /// ```
     pub fn rate(&self, y: &Vector6<f64>, u: &Vector6<f64>) -> Option<Vector6<f64>> {
         self.cutoff_hz.map(|fc| TAU * fc * (u - y))
     }

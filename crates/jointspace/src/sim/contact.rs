@@ -47,41 +47,76 @@ impl Plane {
     /// assert!((f.z - 10.0).abs() < 1e-12); // f_e = k_e x
     /// ```
     pub fn new(point: Vector3<f64>, normal: Vector3<f64>, stiffness: f64, damping: f64) -> Result<Plane> {
-        crate::error::check_finite("plane point", point.as_slice())?;
-        crate::error::check_finite("plane normal", normal.as_slice())?;
         let length = normal.norm();
-        if !(length > 1e-12) {
-            return Err(Error::invalid_argument(
-                "normal",
-                "the plane's normal is zero; give the direction out of the surface",
-            ));
-        }
-        nonnegative("stiffness", stiffness, "N/m")?;
-        if stiffness == 0.0 {
-            return Err(Error::invalid_argument(
-                "stiffness",
-                "k_e = 0 N/m is no surface; give the environment's stiffness (> 0)",
-            ));
-        }
-        nonnegative("damping", damping, "N·s/m")?;
-        Ok(Plane {
+        let plane = Plane {
             point,
-            normal: normal / length,
+            normal: if length > 1e-12 { normal / length } else { normal },
             stiffness,
             damping,
             friction: 0.0,
             viscous: 0.0,
-        })
+        };
+        plane.check("plane")?;
+        Ok(plane)
     }
 
     /// The same plane with Coulomb coefficient μ (≥ 0) and viscous friction b_t (N·s/m, ≥ 0)
     /// along the surface.
+    ///
+    /// ```
+    /// use jointspace::sim::Plane;
+    /// use nalgebra::Vector3;
+    /// let table = Plane::new(Vector3::zeros(), Vector3::z(), 1e4, 10.0).unwrap();
+    /// assert!(table.with_friction(0.3, 2.0).is_ok());
+    /// assert!(table.with_friction(-0.3, 0.0).is_err());
+    /// ```
     pub fn with_friction(mut self, coulomb: f64, viscous: f64) -> Result<Plane> {
-        nonnegative("friction", coulomb, "(Coulomb coefficient)")?;
-        nonnegative("viscous", viscous, "N·s/m")?;
         self.friction = coulomb;
         self.viscous = viscous;
+        self.check("plane")?;
         Ok(self)
+    }
+
+    /// Errors, naming the plane `name` (e.g. `surfaces[2]`) and the field, unless the point and
+    /// normal are finite, the normal is a unit vector (|n| within 10⁻⁹ of 1; [`Plane::new`]
+    /// normalises), k_e > 0 and b_e, μ, b_t ≥ 0, all finite.
+    ///
+    /// ```
+    /// use jointspace::sim::Plane;
+    /// use nalgebra::Vector3;
+    /// let mut floor = Plane::new(Vector3::zeros(), Vector3::z(), 1e4, 0.0).unwrap();
+    /// floor.normal = Vector3::new(0.0, 0.0, 2.0);
+    /// let err = floor.check("surfaces[0]").unwrap_err().to_string();
+    /// assert!(err.contains("surfaces[0]") && err.contains("unit"));
+    /// ```
+    pub fn check(&self, name: &str) -> Result<()> {
+        crate::error::check_finite(&format!("{name} point"), self.point.as_slice())?;
+        crate::error::check_finite(&format!("{name} normal"), self.normal.as_slice())?;
+        let length = self.normal.norm();
+        if !(length > 1e-12) {
+            return Err(Error::invalid_argument(
+                name,
+                "the normal is zero; give the direction out of the surface",
+            ));
+        }
+        if (length - 1.0).abs() > 1e-9 {
+            return Err(Error::invalid_argument(
+                name,
+                format!("the normal has length {length}; it must be a unit vector (Plane::new normalises it)"),
+            ));
+        }
+        if !(self.stiffness.is_finite() && self.stiffness > 0.0) {
+            return Err(Error::invalid_argument(
+                name,
+                format!(
+                    "stiffness k_e = {} N/m; give the environment's stiffness (finite, > 0)",
+                    self.stiffness
+                ),
+            ));
+        }
+        nonnegative(name, "damping b_e", self.damping, " N·s/m")?;
+        nonnegative(name, "Coulomb friction μ", self.friction, "")?;
+        nonnegative(name, "viscous friction b_t", self.viscous, " N·s/m")
     }
 
     /// Penetration δ = (p₀ − p)·n of the point `p` (m; > 0 behind the surface).
@@ -252,11 +287,12 @@ fn add_point_torques(
     }
 }
 
-fn nonnegative(name: &str, value: f64, unit: &str) -> Result<()> {
+/// An error naming the plane `name` and its `field` unless `value` is finite and ≥ 0.
+fn nonnegative(name: &str, field: &str, value: f64, unit: &str) -> Result<()> {
     if !(value.is_finite() && value >= 0.0) {
         return Err(Error::invalid_argument(
             name,
-            format!("{value} {unit} must be finite and ≥ 0"),
+            format!("{field} = {value}{unit} must be finite and ≥ 0"),
         ));
     }
     Ok(())

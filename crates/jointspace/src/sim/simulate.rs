@@ -3,13 +3,22 @@
 //!
 //! # The loop
 //!
-//! State x = [q, q̇, z, i]: joint positions and velocities, the controller's state z
-//! ([`Controller::state_len`]) and the motor currents (one slot per joint, used by joints
-//! whose [`crate::model::Drive::motor`] has an inductance).
+//! State x = [q, q̇, z, i, y]: joint positions and velocities, the controller's state z
+//! ([`Controller::state_len`]), the motor currents (one slot per joint, used by joints
+//! whose [`crate::model::Drive::motor`] has an inductance) and, with continuous control and a
+//! filtered wrench sensor, the filter's output y (6).
 //!
+//! 0. **Contacts.** At every evaluation of ẋ (and at each control instant) each contact point
+//!    ([`SimOptions::contact_points`]) is placed by forward kinematics and pressed on by every
+//!    surface it is behind ([`crate::sim::Plane::force`]); the forces enter the plant as
+//!    τ_c = Σ Jₚᵀ f, and the tool point's give the wrench u the tool exerts on the environment.
 //! 1. **Sensing.** Each joint's [`crate::drives::Sensor`] (none: the exact state) gives q, and a
 //!    tachometer q̇; a position-only joint's velocity is the backward difference of its sensed q
-//!    over the control period (digital) or exact (continuous).
+//!    over the control period (digital) or exact (continuous). The
+//!    [`crate::drives::WrenchSensor`] reads u minus the tool-wrench disturbance, plus noise,
+//!    through its low-pass filter: digital, the filter's exact step over the control period
+//!    with the input held; continuous, ẏ = 2π f_c (u + noise − y) integrated with the plant
+//!    (noise drawn at every stage, like the joint sensors'), or u + noise without a filter.
 //! 2. **Control.** `control_dt = None` (continuous): the controller runs at every integrator
 //!    stage on the sensed state (no hold), and ż is integrated with the plant — the
 //!    course's analysis. `control_dt = Some(T)` (digital): at t = kT the sensors are sampled,
@@ -23,8 +32,8 @@
 //!    circuit with v and θ̇_m held (stable when L_a / r_a ≪ dt), and that new current drives the
 //!    mechanics over the step (a first-order splitting of the electrical and mechanical parts).
 //! 4. **Plant.** q̈ = [`forward_dynamics`] (ABA) with friction and armature on (the drives' own
-//!    when the model came from [`Model::with_drives`]), τ + the joint disturbances, and a tool
-//!    wrench disturbance converted to [`DynamicsOptions::wrench`]'s convention.
+//!    when the model came from [`Model::with_drives`]), τ + the joint disturbances + τ_c, and a
+//!    tool wrench disturbance converted to [`DynamicsOptions::wrench`]'s convention.
 //! 5. **Integration.** RK4 or semi-implicit Euler; disturbances are drawn at the start of each
 //!    plant step and held over it; |q̇| is clamped to the velocity limits after each step
 //!    (`limit_velocity`).
@@ -148,6 +157,22 @@ struct Plan {
     /// Whether sensors are read at every evaluation (continuous control with sensors), so that
     /// two evaluations at one state differ by their noise.
     continuous_sensors: bool,
+    /// Whether the wrench sensor's filter output y is part of the state (continuous control
+    /// with a filtered sensor): its 6 slots follow the currents.
+    wrench_filter: bool,
+}
+
+impl Plan {
+    /// Length of the state x = [q, q̇, z, i, y].
+    fn state_len(&self) -> usize {
+        3 * self.n + self.nz + if self.wrench_filter { 6 } else { 0 }
+    }
+
+    /// Where the wrench filter's y lies in x (empty without it).
+    fn filter_slots(&self) -> std::ops::Range<usize> {
+        let start = 3 * self.n + self.nz;
+        start..self.state_len()
+    }
 }
 
 impl Plan {
@@ -247,7 +272,10 @@ impl Plan {
             delay,
             log_every: options.log_every,
             rows,
-            continuous_sensors: control_every.is_none() && options.sensors.iter().any(Option::is_some),
+            continuous_sensors: control_every.is_none()
+                && (options.sensors.iter().any(Option::is_some) || options.wrench_sensor.is_some()),
+            wrench_filter: control_every.is_none()
+                && options.wrench_sensor.is_some_and(|s| s.cutoff_hz.is_some()),
         })
     }
 }
@@ -288,6 +316,9 @@ fn check_sensors(plant: &Model, options: &SimOptions) -> Result<()> {
 }
 
 fn check_contacts(plant: &Model, controller: &dyn Controller, options: &SimOptions) -> Result<()> {
+    for (k, surface) in options.surfaces.iter().enumerate() {
+        surface.check(&format!("surfaces[{k}]"))?;
+    }
     for point in &options.contact_points {
         point.check(plant)?;
     }
@@ -485,10 +516,10 @@ impl<'a> Loop<'a> {
         })
     }
 
-    /// The initial state [q0, q̇0, 0, 0].
+    /// The initial state [q0, q̇0, 0, 0, 0].
     fn initial_state(&mut self) -> Result<Vec<f64>> {
-        let Plan { n, nz, .. } = self.plan;
-        let mut x = vec![0.0; 3 * n + nz];
+        let n = self.plan.n;
+        let mut x = vec![0.0; self.plan.state_len()];
         match &self.options.q0 {
             Some(q0) => x[..n].copy_from_slice(q0.as_slice()),
             None => {
@@ -560,7 +591,7 @@ impl<'a> Loop<'a> {
         Ok(log)
     }
 
-    /// q̇ ← q̇ + h q̈, then q ← q + h q̇ (the new q̇), z ← z + h ż.
+    /// q̇ ← q̇ + h q̈, then q ← q + h q̇ (the new q̇), z ← z + h ż, y ← y + h ẏ.
     fn semi_implicit_euler(&mut self, t: f64, x: &mut [f64], dx: &mut [f64], h: f64) -> Result<()> {
         let Plan { n, nz, .. } = self.plan;
         self.derivative(t, x, dx)?;
@@ -568,7 +599,7 @@ impl<'a> Loop<'a> {
             x[n + j] += h * dx[n + j];
             x[j] += h * x[n + j];
         }
-        for k in 2 * n..2 * n + nz {
+        for k in (2 * n..2 * n + nz).chain(self.plan.filter_slots()) {
             x[k] += h * dx[k];
         }
         Ok(())
@@ -697,10 +728,7 @@ impl<'a> Loop<'a> {
         self.evaluate_contacts(q, qd)?;
         if self.plan.control_every.is_none() {
             self.sense_continuous(q, qd);
-            if let (Some(sensor), Some(y)) = (&self.options.wrench_sensor, self.wrench_s.as_mut()) {
-                let u = self.contacts.tool_wrench - self.tool_wrench.unwrap_or_else(Vector6::zeros);
-                sensor.sample(y, &u, f64::INFINITY, &mut self.sensor_noise); // unfiltered for now
-            }
+            self.sense_wrench_continuous(x, dx);
             let r = self.reference.at(self.plant, self.source, t)?;
             let z = &x[2 * n..2 * n + nz];
             let sensed = Sensed {
@@ -712,7 +740,7 @@ impl<'a> Loop<'a> {
                 .torque(t, &sensed, r, z, &mut self.tau_cmd, &mut self.zdot)?;
             check_command(self.plant, t, &self.tau_cmd, &self.zdot)?;
         }
-        self.apply_drives(t, qd, &x[2 * n + nz..]);
+        self.apply_drives(t, qd, &x[2 * n + nz..3 * n + nz]);
         for j in 0..n {
             self.tau_total[j] = self.tau_applied[j] + self.joint_disturbance[j] + self.contact_tau[j];
         }
@@ -746,8 +774,29 @@ impl<'a> Loop<'a> {
         } else {
             dx[2 * n..2 * n + nz].fill(0.0);
         }
-        dx[2 * n + nz..].fill(0.0); // currents advance by their exact step, not here
+        dx[2 * n + nz..3 * n + nz].fill(0.0); // currents advance by their exact step, not here
         Ok(())
+    }
+
+    /// Continuous wrench sensing at the state `x`, with the contacts already evaluated there:
+    /// u = the tool's wrench on the environment (contacts minus the tool-wrench disturbance on
+    /// the tool), ũ = u + noise (drawn anew at each evaluation); with a filter the reading is
+    /// the state's y and ẏ = 2π f_c (ũ − y) goes into `dx`, without one the reading is ũ.
+    fn sense_wrench_continuous(&mut self, x: &[f64], dx: &mut [f64]) {
+        let Some(sensor) = &self.options.wrench_sensor else {
+            return;
+        };
+        let u = self.contacts.tool_wrench - self.tool_wrench.unwrap_or_else(Vector6::zeros);
+        let noisy = sensor.noisy(&u, &mut self.sensor_noise);
+        let slots = self.plan.filter_slots();
+        let y = Vector6::from_column_slice(&x[slots.clone()]);
+        match sensor.rate(&y, &noisy) {
+            Some(rate) => {
+                dx[slots].copy_from_slice(rate.as_slice()); // ẏ = 2π f_c (u + noise − y)
+                self.wrench_s = Some(y);
+            }
+            None => self.wrench_s = Some(noisy),
+        }
     }
 
     /// The surfaces' forces on the contact points at (`q`, `qd`) and their joint torques.
