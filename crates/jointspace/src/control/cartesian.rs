@@ -204,7 +204,7 @@ impl Default for SingularityReport {
 
 impl SingularityReport {
     /// Records one evaluation at time `t` with ratio `ratio`, damped or not.
-    fn record(&mut self, t: f64, ratio: f64, damped: bool) {
+    pub(crate) fn record(&mut self, t: f64, ratio: f64, damped: bool) {
         self.evaluations += 1;
         self.damped += usize::from(damped);
         if ratio < self.min_ratio || self.evaluations == 1 {
@@ -215,7 +215,7 @@ impl SingularityReport {
 
     /// The sentence of [`Controller::report`]: `law` names the controller, `what` the matrix
     /// whose ratio was watched, `damping` its λ (`None`: the law needs no inverse).
-    fn sentence(&self, law: &str, what: &str, damping: Option<f64>) -> Option<String> {
+    pub(crate) fn sentence(&self, law: &str, what: &str, damping: Option<f64>) -> Option<String> {
         if self.evaluations == 0 {
             return None;
         }
@@ -241,7 +241,7 @@ impl SingularityReport {
 /// ρ = σ_r/σ₁ from the `rank` largest singular values (σ_r, σ₁) of a Jacobian (0 for a zero
 /// Jacobian).
 #[inline]
-fn ratio_of((lo, hi): (f64, f64)) -> f64 {
+pub(crate) fn ratio_of((lo, hi): (f64, f64)) -> f64 {
     if hi > 0.0 { lo / hi } else { 0.0 }
 }
 
@@ -250,7 +250,7 @@ fn ratio_of((lo, hi): (f64, f64)) -> f64 {
 /// the Jacobian's ratio ρ < λ, else μ = 0; zero outside `mask`. For `gram` = J_m J_mᵀ
 /// (ρ² = e_r/e₁) this holds the smallest damped eigenvalue e_r + μ at λ²e₁. Returns the
 /// inverse and whether it was damped. Fixed-size (no allocation).
-fn damped_inverse(
+pub(crate) fn damped_inverse(
     gram: &Matrix6<f64>,
     rank: usize,
     rho: f64,
@@ -289,7 +289,7 @@ fn damped_inverse(
 }
 
 /// Errors unless the Cartesian fields of `reference` are finite.
-fn check_cartesian_reference(reference: &Reference) -> Result<()> {
+pub(crate) fn check_cartesian_reference(reference: &Reference) -> Result<()> {
     check_finite(
         "reference.pose (translation)",
         reference.pose.translation.vector.as_slice(),
@@ -304,13 +304,13 @@ fn check_cartesian_reference(reference: &Reference) -> Result<()> {
 
 /// The vector zeroed outside the mask.
 #[inline]
-fn masked(v: Vector6<f64>, mask: [bool; 6]) -> Vector6<f64> {
+pub(crate) fn masked(v: Vector6<f64>, mask: [bool; 6]) -> Vector6<f64> {
     Vector6::from_fn(|k, _| if mask[k] { v[k] } else { 0.0 })
 }
 
 /// out = Jᵀ f (length n), without allocating.
 #[inline]
-fn jt_times(j: &Matrix6xX<f64>, f: &Vector6<f64>, out: &mut [f64]) {
+pub(crate) fn jt_times(j: &Matrix6xX<f64>, f: &Vector6<f64>, out: &mut [f64]) {
     let n = out.len();
     out.fill(0.0); // gemv with β = 0 must not see what the caller's buffer held
     DVectorViewMut::from_slice(out, n).gemv_tr(1.0, j, f, 0.0);
@@ -318,8 +318,27 @@ fn jt_times(j: &Matrix6xX<f64>, f: &Vector6<f64>, out: &mut [f64]) {
 
 /// J q̇ (length 6).
 #[inline]
-fn j_times(j: &Matrix6xX<f64>, qd: &[f64]) -> Vector6<f64> {
+pub(crate) fn j_times(j: &Matrix6xX<f64>, qd: &[f64]) -> Vector6<f64> {
     j * DVectorView::from_slice(qd, qd.len())
+}
+
+/// τ −= k (M̂ q̇ − J_mᵀ Mₓ J_m q̇) = (I − J_mᵀ J̄ᵀ) M̂ (−k q̇), the null-space damping of a
+/// redundant arm (Khatib 1987), with M̂ and the aligned Jacobian left in `ws` by
+/// `task_terms`, `task` = Mₓ J_m q̇ (task-row layout) and `m_qd` scratch of length n.
+pub(crate) fn add_null_damping(
+    ws: &DynamicsWorkspace,
+    qd: &[f64],
+    task: &Vector6<f64>,
+    k: f64,
+    m_qd: &mut DVector<f64>,
+    tau: &mut [f64],
+) {
+    let (n, j) = (qd.len(), &ws.jacobian);
+    m_qd.gemv(1.0, &ws.mass_matrix, &DVectorView::from_slice(qd, n), 0.0); // M̂ q̇
+    for i in 0..n {
+        let jt_task: f64 = (0..6).map(|r| j[(r, i)] * task[r]).sum();
+        tau[i] -= k * (m_qd[i] - jt_task);
+    }
 }
 
 /// What the two kinematic schemes share: the controller's model, the Jacobian and Ĝ, the
@@ -732,6 +751,11 @@ impl CartesianComputedTorque {
         &self.report
     }
 
+    /// The aligned Jacobian J(q) of the last call (6×n).
+    pub(crate) fn jacobian(&self) -> &Matrix6xX<f64> {
+        &self.ws.jacobian
+    }
+
     /// Starts a new report (before another run).
     pub fn clear_report(&mut self) {
         self.report = SingularityReport::default();
@@ -778,15 +802,8 @@ impl Controller for CartesianComputedTorque {
         let f = mx * (self.servo - terms.jdot_qd + terms.velocity + terms.gravity);
         jt_times(j, &f, tau); // τ = J_mᵀ F
         if n > m && self.null_damping > 0.0 {
-            // τ_null = −k (M̂ − J_mᵀ Mₓ J_m) q̇ = (I − J_mᵀ J̄ᵀ) M̂ (−k q̇)
-            self.m_qd
-                .gemv(1.0, &self.ws.mass_matrix, &DVectorView::from_slice(qd, n), 0.0);
             let task = mx * masked(jqd, mask); // Mₓ J_m q̇
-            let k = self.null_damping;
-            for i in 0..n {
-                let jt_task: f64 = (0..6).map(|r| j[(r, i)] * task[r]).sum();
-                tau[i] -= k * (self.m_qd[i] - jt_task);
-            }
+            add_null_damping(&self.ws, qd, &task, self.null_damping, &mut self.m_qd, tau);
         }
         Ok(())
     }

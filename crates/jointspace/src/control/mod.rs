@@ -1,11 +1,16 @@
-//! Closed-loop control laws (Craig ch. 9–10): joint-space PD, PID, PD + gravity and computed
-//! torque; the Cartesian schemes of Figs. 10.12–10.15.
+//! Closed-loop control laws (Craig ch. 9–11): joint-space PD, PID, PD + gravity and computed
+//! torque; the Cartesian schemes of Figs. 10.12–10.15; force, hybrid position/force,
+//! impedance and admittance control (ch. 11).
 //!
 //! | law | type | file |
 //! |---|---|---|
 //! | τ = Kp e + Kv ė (+ Ki ∫e, anti-windup), + Ĝ(q) | [`Pd`], [`Pid`], [`PdGravity`] | `joint.rs` |
 //! | τ = M̂ (q̈_d + Kv ė + Kp e + Ki ∫e) + V̂ + Ĝ + F̂ | [`ComputedTorque`] | `joint.rs` |
 //! | δθ = J⁻¹ δx into joint servos; τ = Jᵀ F; Mₓ, Vₓ, Gₓ decoupling | [`InverseJacobian`], [`TransposeJacobian`], [`CartesianComputedTorque`] | `cartesian.rs` |
+//! | f = m k_e⁻¹ [k_vf ė_f + k_pf e_f] + f_e (or + f_d); f = m [k_pf k_e⁻¹ e_f − k_vf ẋ] + f_d | [`MassSpringForce`], [`ForceLaw`] | `force.rs` |
+//! | constraint frame {C}, selection S / S' = I − S | [`ConstraintFrame`], [`TaskConstraints`] | `constraints.rs` |
+//! | F = Mₓ R (a_p + a_f) + R f_f + Vₓ + Gₓ (Raibert–Craig, Fig. 11.12) | [`HybridPositionForce`], [`HybridGains`] | `hybrid.rs` |
+//! | M_d ë + B_d ė + K_d e = F_ext: F = Λ a + μ + p − F_ext; x_c = x_d ⊕ δ into an inner loop | [`Impedance`], [`Admittance`] | `impedance.rs` |
 //!
 //! A controller reads the sensed joint state, the [`Reference`] at time t and its own
 //! continuous state z (the PID integrals; the simulator integrates ż with the plant, or by a
@@ -13,12 +18,20 @@
 //! between calls besides scratch space, so one can be cloned per worker of a batch.
 
 pub mod cartesian;
+pub mod constraints;
+pub mod force;
+pub mod hybrid;
+pub mod impedance;
 pub mod joint;
 
 pub use cartesian::{
     CartesianComputedTorque, CartesianGains, InverseJacobian, SingularityReport, TransposeJacobian,
     pose_error,
 };
+pub use constraints::{ConstraintFrame, DIRECTION_NAMES, TaskConstraints, check_constraint_frame};
+pub use force::{ForceLaw, MassSpringForce};
+pub use hybrid::{HybridGains, HybridPositionForce};
+pub use impedance::{Admittance, Impedance};
 pub use joint::{ComputedTorque, JointGains, Pd, PdGravity, Pid};
 
 use nalgebra::{DVector, Vector6};
