@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import peer
 
 import jointspace as js
+from conftest import peer
 from jointspace import control, sim
 from jointspace.exceptions import JointspaceError, ShapeError
 
@@ -32,7 +32,14 @@ def test_a_mass_hitting_a_wall_follows_solve_ivp_of_the_spring_damper() -> None:
     robot = slider(m)
     free = control.PD(robot, 0.0, 0.0)
     result = sim.simulate(
-        robot, free, [0.0], 0.08, dt=1e-5, q0=[-0.005], qd0=[v0], surfaces=[sim.Plane(**WALL, stiffness=k, damping=b)]
+        robot,
+        free,
+        [0.0],
+        0.08,
+        dt=1e-5,
+        q0=[-0.005],
+        qd0=[v0],
+        surfaces=[sim.Plane(**WALL, stiffness=k, damping=b)],
     )
 
     def rhs(_t: float, s: np.ndarray) -> list[float]:

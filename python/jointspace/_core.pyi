@@ -19,6 +19,7 @@ __all__ = [
     "PD",
     "PID",
     "SPATIAL_INPUT_TOL",
+    "Admittance",
     "CartesianComputedTorque",
     "CartesianPath",
     "ComputedTorque",
@@ -26,16 +27,22 @@ __all__ = [
     "DCMotor",
     "Encoder",
     "Gear",
+    "HybridPositionForce",
     "IKSolution",
     "IKSolutions",
+    "Impedance",
     "InverseJacobianControl",
     "JointTrajectory",
+    "MassSpringForce",
     "Model",
     "PDGravity",
+    "Plane",
     "Potentiometer",
     "Sensor",
     "Tachometer",
+    "TaskConstraints",
     "TransposeJacobianControl",
+    "WrenchSensor",
     "__version__",
     "axis_angle_to_rotation",
     "change_jacobian_frame",
@@ -596,6 +603,117 @@ class Potentiometer(Sensor):
 @final
 class Tachometer(Sensor):
     def __new__(cls, noise: float = 0.0) -> Self: ...
+
+# --- force control (Craig ch. 11) ---
+@disjoint_base
+class MassSpringForce(Controller):
+    def __new__(
+        cls,
+        robot: Model,
+        m: float,
+        ke: float,
+        kpf: float,
+        kvf: float,
+        law: str = "model",
+        f_dist: float = 0.0,
+    ) -> Self: ...
+    @property
+    def m(self) -> float: ...
+    @property
+    def ke(self) -> float: ...
+    @property
+    def kpf(self) -> float: ...
+    @property
+    def kvf(self) -> float: ...
+    @property
+    def law(self) -> str: ...
+    @property
+    def alpha(self) -> float: ...
+    def steady_state_error(self, f_dist: float) -> float: ...
+
+@final
+class TaskConstraints:
+    def __new__(cls, position: Any, force: Any, frame: Any = None) -> Self: ...
+    @property
+    def position(self) -> list[str]: ...
+    @property
+    def force(self) -> list[str]: ...
+    @property
+    def selection(self) -> list[bool]: ...
+    def natural(self) -> list[str]: ...
+    def artificial(self) -> list[str]: ...
+
+@final
+class HybridPositionForce(Controller):
+    def __new__(
+        cls,
+        robot: Model,
+        task: TaskConstraints,
+        kp: float | Sequence[float],
+        kv: float | Sequence[float],
+        kpf: float | Sequence[float],
+        kvf: float | Sequence[float],
+        kif: float | Sequence[float] | None = None,
+        null_damping: float | None = None,
+    ) -> Self: ...
+
+@final
+class Impedance(Controller):
+    def __new__(
+        cls,
+        robot: Model,
+        kd: float | Sequence[float],
+        bd: float | Sequence[float],
+        md: float | Sequence[float] | None = None,
+        posture: tuple[float, float] | None = None,
+    ) -> Self: ...
+
+@final
+class Admittance(Controller):
+    def __new__(
+        cls,
+        robot: Model,
+        md: float | Sequence[float],
+        bd: float | Sequence[float],
+        kd: float | Sequence[float],
+        kp: float | Sequence[float],
+        kv: float | Sequence[float],
+    ) -> Self: ...
+
+# --- the environment ---
+@final
+class Plane:
+    def __new__(
+        cls,
+        point: Sequence[float],
+        normal: Sequence[float],
+        stiffness: float,
+        damping: float = 0.0,
+        friction: float = 0.0,
+        viscous: float = 0.0,
+    ) -> Self: ...
+    @property
+    def point(self) -> list[float]: ...
+    @property
+    def normal(self) -> list[float]: ...
+    @property
+    def stiffness(self) -> float: ...
+    @property
+    def damping(self) -> float: ...
+    @property
+    def friction(self) -> float: ...
+    @property
+    def viscous(self) -> float: ...
+
+@final
+class WrenchSensor:
+    def __new__(
+        cls, noise: float | Sequence[float] | None = None, cutoff_hz: float | None = None
+    ) -> Self: ...
+    @property
+    def noise(self) -> list[float]: ...
+    @property
+    def cutoff_hz(self) -> float | None: ...
 
 # --- closed-loop simulation ---
 def simulate(

@@ -20,7 +20,14 @@ impl PyPlane {
     /// k_e N/m, `damping` b_e N·s/m, `friction` the Coulomb coefficient μ, `viscous` b_t N·s/m.
     #[new]
     #[pyo3(signature = (point, normal, stiffness, damping = 0.0, friction = 0.0, viscous = 0.0))]
-    fn new(point: [f64; 3], normal: [f64; 3], stiffness: f64, damping: f64, friction: f64, viscous: f64) -> PyResult<Self> {
+    fn new(
+        point: [f64; 3],
+        normal: [f64; 3],
+        stiffness: f64,
+        damping: f64,
+        friction: f64,
+        viscous: f64,
+    ) -> PyResult<Self> {
         let plane = Plane::new(Vector3::from(point), Vector3::from(normal), stiffness, damping)
             .and_then(|p| p.with_friction(friction, viscous))
             .py()?;
@@ -105,8 +112,14 @@ impl PyWrenchSensor {
     }
 
     fn __repr__(&self) -> String {
-        let cutoff = self.sensor.cutoff_hz.map_or_else(|| "None".to_owned(), |fc| fc.to_string());
-        format!("WrenchSensor(noise={:?}, cutoff_hz={cutoff})", self.sensor.noise.as_slice())
+        let cutoff = self
+            .sensor
+            .cutoff_hz
+            .map_or_else(|| "None".to_owned(), |fc| fc.to_string());
+        format!(
+            "WrenchSensor(noise={:?}, cutoff_hz={cutoff})",
+            self.sensor.noise.as_slice()
+        )
     }
 }
 

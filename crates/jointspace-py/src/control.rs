@@ -25,7 +25,7 @@ pub struct PyController {
 }
 
 impl PyController {
-    fn new(law: impl Controller + 'static) -> PyController {
+    pub(crate) fn new(law: impl Controller + 'static) -> PyController {
         PyController {
             law: Mutex::new(Box::new(law)),
         }
@@ -185,7 +185,10 @@ impl PyComputedTorque {
 }
 
 /// Six task-row gains (rows [x, y, z, ωx, ωy, ωz]), a scalar broadcast.
-fn task_gains(kp: &Bound<'_, PyAny>, kv: &Bound<'_, PyAny>) -> PyResult<(Vector6<f64>, Vector6<f64>)> {
+pub(crate) fn task_gains(
+    kp: &Bound<'_, PyAny>,
+    kv: &Bound<'_, PyAny>,
+) -> PyResult<(Vector6<f64>, Vector6<f64>)> {
     let row =
         |v: &Bound<'_, PyAny>, name: &str| per_joint(v, 6, name).map(|g| Vector6::from_column_slice(&g));
     Ok((row(kp, "kp")?, row(kv, "kv")?))

@@ -9,6 +9,7 @@ mod control;
 mod convert;
 mod drives;
 mod dynamics;
+mod force_control;
 mod ik;
 mod ik_result;
 mod kinematics;
@@ -37,6 +38,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     trajectory::register(m)?;
     control::register(m)?;
     contact::register(m)?;
+    force_control::register(m)?;
     drives::register(m)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate_batch, m)?)?;

@@ -3,13 +3,13 @@
 
 use std::sync::Arc;
 
-use jointspace::{Error, Model};
 use jointspace::control::Controller;
 use jointspace::ik::IkOptions;
 use jointspace::sim::{
-    self, ContactPoint, Disturbance, DisturbanceKind, Integrator, ReferenceSource, SimCase, SimLog, SimOptions,
-    WrenchProfile,
+    self, ContactPoint, Disturbance, DisturbanceKind, Integrator, ReferenceSource, SimCase, SimLog,
+    SimOptions, WrenchProfile,
 };
+use jointspace::{Error, Model};
 use nalgebra::{DVector, Vector6};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
@@ -74,7 +74,11 @@ fn contact_point(model: &Model, name: &str) -> PyResult<ContactPoint> {
         return Ok(ContactPoint::Tool);
     }
     model.frame(name).py()?;
-    let k = model.frames().iter().position(|f| f.name == name).unwrap_or_default();
+    let k = model
+        .frames()
+        .iter()
+        .position(|f| f.name == name)
+        .unwrap_or_default();
     Ok(ContactPoint::Frame(k))
 }
 

@@ -6,6 +6,11 @@ sensors it runs through, and the linear-systems toolkit.
   :class:`TransposeJacobianControl`, :class:`CartesianComputedTorque` in Cartesian space, with
   :func:`task_mask` for arms of fewer than six joints; any object with
   ``torque(t, q, qd, ref) -> tau`` is a controller too (slower);
+- force control (Craig ch. 11): :class:`MassSpringForce`, the course's three 1-DoF laws with
+  their steady-state errors and closed loop; :class:`HybridPositionForce` on a
+  :class:`TaskConstraints` (the constraint frame, which directions are position- and which
+  force-controlled); :class:`Impedance` and :class:`Admittance` — all read the wrench sensor of
+  ``jointspace.sim`` (``WrenchSensor``), and ``jointspace.sim.Plane`` is what they press on;
 - drives and sensors: :class:`DCMotor`, :class:`Gear` (attach them with
   ``robot.with_drives``), :class:`Encoder`, :class:`Potentiometer`, :class:`Tachometer`;
 - :func:`step_info` of sampled responses, by python-control's definitions;
@@ -33,19 +38,24 @@ from __future__ import annotations
 from .._core import (
     PD,
     PID,
+    Admittance,
     CartesianComputedTorque,
     ComputedTorque,
     Controller,
     DCMotor,
     Encoder,
     Gear,
+    HybridPositionForce,
+    Impedance,
     InverseJacobianControl,
     PDGravity,
     Potentiometer,
     Sensor,
     Tachometer,
+    TaskConstraints,
     TransposeJacobianControl,
 )
+from .force import MassSpringForce
 from .gains import gains, resonance_limit, steady_state_error
 from .metrics import step_info
 from .partition import Partitioned, Servo
@@ -58,6 +68,7 @@ __all__ = [
     "CRITICAL_RTOL",
     "PD",
     "PID",
+    "Admittance",
     "CartesianComputedTorque",
     "ComputedTorque",
     "Controller",
@@ -65,8 +76,11 @@ __all__ = [
     "DCMotor",
     "Encoder",
     "Gear",
+    "HybridPositionForce",
+    "Impedance",
     "InverseJacobianControl",
     "MassSpringDamper",
+    "MassSpringForce",
     "PDGravity",
     "Partitioned",
     "PendulumJoint",
@@ -77,6 +91,7 @@ __all__ = [
     "Servo",
     "Simulation",
     "Tachometer",
+    "TaskConstraints",
     "TorsionalInertia",
     "TransferFunction",
     "TransposeJacobianControl",

@@ -22,9 +22,9 @@ def _error_unit(result: Any) -> tuple[np.ndarray, str]:
 def plot_sim(result: Any, path: str | Path | None = None, *, figsize: tuple[float, float] = (8.5, 8)) -> Any:
     """Stacked panels against t for a ``SimResult``: joint positions with their reference
     (dashed), the tracking error e = q_ref − q, the applied torques, the motor currents when
-    any joint has a motor, and the contact forces with their command when anything touched. A line per joint in one colour across panels. Built on
-    ``matplotlib.figure.Figure`` (no pyplot): headless-safe. Returns the Figure; saves it to
-    ``path`` when given."""
+    any joint has a motor, and the contact forces with their command when anything touched. A
+    line per joint in one colour across panels. Built on ``matplotlib.figure.Figure`` (no
+    pyplot): headless-safe. Returns the Figure; saves it to ``path`` when given."""
     from matplotlib.figure import Figure
 
     t = np.asarray(result.t)

@@ -4,8 +4,7 @@
 use nalgebra::{DVector, Matrix3, Matrix6, Vector6};
 
 use super::cartesian::{
-    add_null_damping, check_cartesian_reference, damped_inverse, j_times, jt_times, pose_error,
-    ratio_of,
+    add_null_damping, check_cartesian_reference, damped_inverse, j_times, jt_times, pose_error, ratio_of,
 };
 use super::constraints::{ConstraintFrame, DIRECTION_NAMES, TaskConstraints};
 use super::force::{nonnegative, positive};
@@ -305,10 +304,7 @@ impl Controller for HybridPositionForce {
     }
 
     fn report(&self) -> Option<String> {
-        self.report.sentence(
-            "hybrid-position-force",
-            "the Jacobian",
-            Some(self.gains.damping),
-        )
+        self.report
+            .sentence("hybrid-position-force", "the Jacobian", Some(self.gains.damping))
     }
 }

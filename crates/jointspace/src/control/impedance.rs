@@ -338,7 +338,8 @@ impl Controller for Admittance {
         c.wrench = reference.wrench;
         c.wrench_rate = reference.wrench_rate;
         let joints = Sensed::joints(sensed.q, sensed.qd);
-        self.inner.torque(t, &joints, &self.compliant, &[], tau, &mut [])?;
+        self.inner
+            .torque(t, &joints, &self.compliant, &[], tau, &mut [])?;
         jt_times(self.inner.jacobian(), &f_s, &mut self.contact); // Jᵀ F_s: the contact's load
         for (tau, c) in tau.iter_mut().zip(&self.contact) {
             *tau += c;

@@ -789,14 +789,15 @@ impl<'a> Loop<'a> {
         let u = self.contacts.tool_wrench - self.tool_wrench.unwrap_or_else(Vector6::zeros);
         let noisy = sensor.noisy(&u, &mut self.sensor_noise);
         let slots = self.plan.filter_slots();
-        let y = Vector6::from_column_slice(&x[slots.clone()]);
-        match sensor.rate(&y, &noisy) {
-            Some(rate) => {
-                dx[slots].copy_from_slice(rate.as_slice()); // ẏ = 2π f_c (u + noise − y)
-                self.wrench_s = Some(y);
-            }
-            None => self.wrench_s = Some(noisy),
+        if slots.is_empty() {
+            self.wrench_s = Some(noisy); // no filter: no state
+            return;
         }
+        let y = Vector6::from_column_slice(&x[slots.clone()]);
+        if let Some(rate) = sensor.rate(&y, &noisy) {
+            dx[slots].copy_from_slice(rate.as_slice()); // ẏ = 2π f_c (u + noise − y)
+        }
+        self.wrench_s = Some(y);
     }
 
     /// The surfaces' forces on the contact points at (`q`, `qd`) and their joint torques.
