@@ -68,6 +68,7 @@ __all__ = [
     "simulate",
     "simulate_batch",
     "skew",
+    "traj_cartesian_circle",
     "traj_cartesian_line",
     "traj_cartesian_via",
     "traj_cubic",
@@ -433,6 +434,14 @@ def traj_cartesian_line(
     scaling: str = "quintic",
     acc: float | None = None,
     orientation: str = "axis_angle",
+) -> CartesianPath: ...
+def traj_cartesian_circle(
+    center: Sequence[float],
+    radius: float,
+    tf: float,
+    turns: float = 1.0,
+    scaling: str = "quintic",
+    acc: float | None = None,
 ) -> CartesianPath: ...
 def traj_cartesian_via(
     poses: ArrayLike, times: Sequence[float], acc_linear: float, acc_angular: float

@@ -32,6 +32,7 @@ __all__ = [
     "SampledTrajectory",
     "Trajectory",
     "cartesian",
+    "cartesian_circle",
     "cartesian_via",
     "cubic",
     "lspb",
@@ -513,6 +514,27 @@ def cartesian(
     1/s²)."""
     return CartesianTrajectory(
         _core.traj_cartesian_line(_pose(T0, "T0"), _pose(T1, "T1"), float(tf), scaling, acc, orientation)
+    )
+
+
+def cartesian_circle(
+    center: ArrayLike,
+    radius: float,
+    tf: float,
+    *,
+    turns: float = 1.0,
+    scaling: str = "quintic",
+    acc: float | None = None,
+) -> CartesianTrajectory:
+    """The tool origin ``turns`` times around a circle of ``radius`` (m) about the origin of the
+    pose ``center`` ((4, 4)), in the plane of its x and y axes, starting at center + radius·x
+    and running counter-clockwise about its z (negative ``turns``: clockwise), in ``tf`` s
+    time-scaled by ``scaling`` as :func:`cartesian`; the orientation is held at ``center``'s.
+    Pose, twist and acceleration are exact (no via-point blends)."""
+    return CartesianTrajectory(
+        _core.traj_cartesian_circle(
+            _pose(center, "center"), float(radius), float(tf), float(turns), scaling, acc
+        )
     )
 
 

@@ -323,6 +323,33 @@ pub fn traj_cartesian_line(
         .map(|inner| PyCartesianPath { inner })
 }
 
+/// The tool origin around a circle of `radius` (m) about the origin of `center` ((4, 4)), in
+/// the plane of its x and y axes, from center + radius·x̂, `turns` times in `tf` s time-scaled
+/// by `scaling`, the orientation held at `center`'s.
+#[pyfunction]
+#[pyo3(signature = (center, radius, tf, turns = 1.0, scaling = "quintic", acc = None))]
+pub fn traj_cartesian_circle(
+    center: Vec<f64>,
+    radius: f64,
+    tf: f64,
+    turns: f64,
+    scaling: &str,
+    acc: Option<f64>,
+) -> PyResult<PyCartesianPath> {
+    if center.len() != 16 {
+        return Err(Error::invalid_argument(
+            "center",
+            format!("has {} values, expected a (4, 4) pose", center.len()),
+        ))
+        .py();
+    }
+    let c = read_pose(&center, "center").py()?;
+    let s = self::scaling(scaling, acc).py()?;
+    CartesianPath::circle(&c, radius, tf, turns, s)
+        .py()
+        .map(|inner| PyCartesianPath { inner })
+}
+
 /// Straight segments through `poses` (m, 4, 4) at `times` with parabolic blends.
 #[pyfunction]
 pub fn traj_cartesian_via(
@@ -439,5 +466,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(traj_via, m)?)?;
     m.add_function(wrap_pyfunction!(traj_cartesian_line, m)?)?;
     m.add_function(wrap_pyfunction!(traj_cartesian_via, m)?)?;
+    m.add_function(wrap_pyfunction!(traj_cartesian_circle, m)?)?;
     Ok(())
 }

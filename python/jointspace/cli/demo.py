@@ -14,10 +14,14 @@ from .common import format_matrix, format_q
 def register(sub: argparse._SubParsersAction) -> None:
     parser = sub.add_parser(
         "demo",
-        help="a tour on the Puma 560: DH tables, FK, Jacobian, dynamics, a 3-D plot",
-        description="Load the Puma 560, print its DH tables in both conventions, FK at its named "
-        "configurations, the Jacobian and manipulability, gravity torques and the mass matrix, and save "
-        "a 3-D picture of the arm.",
+        help="a tour on the Puma 560 (DH, FK, IK, dynamics, control); 'demo force': wiping a window",
+        description="Without a topic: load the Puma 560, print its DH tables in both conventions, FK at "
+        "its named configurations, the Jacobian and manipulability, gravity torques and the mass matrix, "
+        "IK, a computed-torque move, and save pictures. 'force': hybrid position/force control pressing "
+        "10 N on a window while wiping a circle, with the force and path errors and a plot.",
+    )
+    parser.add_argument(
+        "topic", nargs="?", choices=["force"], help="'force' for the force-control demo (default: the tour)"
     )
     parser.add_argument(
         "--out", default="jointspace-demo", help="folder for the pictures (default: ./jointspace-demo)"
@@ -31,6 +35,10 @@ def section(title: str) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.topic == "force":
+        from .demo_force import run as run_force
+
+        return run_force(args)
     puma = models.puma560()
     section("Puma 560 (standard DH)")
     print(puma)

@@ -10,13 +10,14 @@ import numpy as np
 
 
 def plane_axes(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Two unit vectors (u, v) spanning the plane of ``normal``, with (u, v, n) right-handed:
-    u is the world axis least aligned with n, projected into the plane."""
+    """Two unit vectors (u, v) spanning the plane of ``normal``, with (u, v, n) right-handed, as
+    one sees the surface from its free side: v is world up projected into the plane (world y
+    for a horizontal surface), u = v × n points to the right."""
     n = np.asarray(normal, dtype=float) / np.linalg.norm(normal)
-    seed = np.eye(3)[int(np.argmin(np.abs(n)))]
-    u = seed - n * (seed @ n)
-    u /= np.linalg.norm(u)
-    return u, np.cross(n, u)
+    up = np.array([0.0, 0.0, 1.0]) if abs(n[2]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    v = up - n * (up @ n)
+    v /= np.linalg.norm(v)
+    return np.cross(v, n), v
 
 
 def draw_forces(ax: Any, result: Any) -> None:
@@ -67,11 +68,11 @@ def plot_contact(
     after = t >= settle
     actual = result.x[after, :3, 3] - origin
     commanded = robot.fk(result.q_ref[after])[:, :3, 3] - origin
-    path_ax.plot(commanded @ u * 1e3, commanded @ v * 1e3, "k--", linewidth=1.0, label="command")
-    path_ax.plot(actual @ u * 1e3, actual @ v * 1e3, linewidth=1.2, label="tool")
+    path_ax.plot(actual @ u * 1e3, actual @ v * 1e3, linewidth=2.5, alpha=0.6, label="tool")
+    path_ax.plot(commanded @ u * 1e3, commanded @ v * 1e3, "k--", linewidth=0.9, label="command")
     path_ax.set_aspect("equal", adjustable="datalim")
-    path_ax.set_xlabel("along the surface u (mm)")
-    path_ax.set_ylabel("along the surface v (mm)")
+    path_ax.set_xlabel("across the surface, u (mm)")
+    path_ax.set_ylabel("up the surface, v (mm)")
     path_ax.grid(True, alpha=0.3)
     path_ax.legend(loc="upper right", fontsize=8)
     path_ax.set_title(f"path on the surface, t ≥ {settle:g} s", fontsize=10)
