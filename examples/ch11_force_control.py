@@ -23,9 +23,8 @@ for law in ("model", "feedforward", "practical"):
         slider, c, [0.0], 2.0, q0=[0.0], surfaces=[wall], wrench_sensor=sim.WrenchSensor(),
         wrench_reference=[20, 0, 0, 0, 0, 0], disturbances=[sim.Disturbance.torque([-1.0])],
     )  # fmt: skip
-    print(
-        f"{law:12s} e_ss simulated {20 - r.contact_force[-1, 0, 0]:.4f} N, course {c.steady_state_error(1.0):.4f} N"
-    )
+    simulated = 20 - r.contact_force[-1, 0, 0]
+    print(f"{law:12s} e_ss simulated {simulated:.4f} N, course {c.steady_state_error(1.0):.4f} N")
 
 # Hybrid control: force along the window's normal, position in the other five directions.
 puma = js.models.puma560().dh_table("standard").to_robot("puma560 (rigid links)")

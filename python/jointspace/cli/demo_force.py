@@ -84,9 +84,8 @@ def wipe_window(stiffness: float = 1e4, friction: float = 0.3, control_dt: float
 def run(args: argparse.Namespace) -> int:
     print("== hybrid position/force control: wiping a window (Craig §11) " + "=" * 8)
     w = wipe_window()
-    print(
-        f"robot: {w.robot.name}; window x = 0.6 m, k_e = {w.window.stiffness:.0e} N/m, μ = {w.window.friction}"
-    )
+    window = f"window x = 0.6 m, k_e = {w.window.stiffness:.0e} N/m, μ = {w.window.friction}"
+    print(f"robot: {w.robot.name}; {window}")
     print(f"task: {w.task}")
     print("natural constraints:    " + ", ".join(w.task.natural()))
     print("artificial constraints: " + ", ".join(w.task.artificial()))
