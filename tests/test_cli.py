@@ -54,6 +54,13 @@ def test_demo_runs_and_saves_a_picture(tmp_path, capsys):
     assert (tmp_path / "puma560.png").stat().st_size > 10_000
 
 
+def test_demo_force_presses_the_window_and_saves_its_plot(tmp_path, capsys):
+    assert main(["demo", "force", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "natural constraints" in out and "steady-state force error" in out and "path error" in out
+    assert (tmp_path / "force-wiping.png").stat().st_size > 10_000
+
+
 def test_python_dash_m_works():
     done = subprocess.run(
         [sys.executable, "-m", "jointspace", "models"], capture_output=True, text=True, check=True
