@@ -19,13 +19,20 @@ fn circle_has_its_radius_plane_start_and_held_orientation() {
     let (c, r) = (center.translation.vector, 0.15);
     let x: Vector3<f64> = center.rotation.matrix().column(0).into();
     let z: Vector3<f64> = center.rotation.matrix().column(2).into();
-    for scaling in [TimeScaling::Cubic, TimeScaling::Quintic, TimeScaling::Lspb { acc: None }] {
+    for scaling in [
+        TimeScaling::Cubic,
+        TimeScaling::Quintic,
+        TimeScaling::Lspb { acc: None },
+    ] {
         let path = CartesianPath::circle(&center, r, 3.0, 2.0, scaling).unwrap();
         let start = path.evaluate(0.0).unwrap();
         assert!((start.pose.translation.vector - (c + r * x)).norm() < 1e-14);
         assert!(start.twist.norm() < 1e-14, "starts at rest");
         let end = path.evaluate(3.0).unwrap();
-        assert!((end.pose.translation.vector - (c + r * x)).norm() < 1e-12, "two whole turns");
+        assert!(
+            (end.pose.translation.vector - (c + r * x)).norm() < 1e-12,
+            "two whole turns"
+        );
         assert!(end.twist.norm() < 1e-12, "ends at rest");
         // These profiles are symmetric, s(tf/2) = 1/2: φ = 2π, one of the two turns.
         let half = path.evaluate(1.5).unwrap().pose.translation.vector;
@@ -54,13 +61,20 @@ fn half_a_turn_reaches_the_opposite_point_counter_clockwise() {
     assert!((end - Vector3::new(0.5, 2.0, 0.0)).norm() < 1e-14, "{end}");
     let backwards = CartesianPath::circle(&center, 0.5, 2.0, -0.5, TimeScaling::Quintic).unwrap();
     let mid = backwards.evaluate(1.0).unwrap().pose.translation.vector;
-    assert!((mid - Vector3::new(1.0, 1.5, 0.0)).norm() < 1e-14, "clockwise: {mid}");
+    assert!(
+        (mid - Vector3::new(1.0, 1.5, 0.0)).norm() < 1e-14,
+        "clockwise: {mid}"
+    );
 }
 
 #[test]
 fn twist_and_acceleration_match_finite_differences() {
     let center = tilted_center();
-    for scaling in [TimeScaling::Cubic, TimeScaling::Quintic, TimeScaling::Lspb { acc: Some(1.0) }] {
+    for scaling in [
+        TimeScaling::Cubic,
+        TimeScaling::Quintic,
+        TimeScaling::Lspb { acc: Some(1.0) },
+    ] {
         let path = CartesianPath::circle(&center, 0.2, 3.0, 1.5, scaling).unwrap();
         let h = 1e-5;
         for k in 1..60 {
@@ -73,7 +87,10 @@ fn twist_and_acceleration_match_finite_differences() {
             let v_fd = (after.pose.translation.vector - before.pose.translation.vector) / (2.0 * h);
             let a_fd = (after.twist - before.twist) / (2.0 * h);
             let v = now.twist.fixed_rows::<3>(0).into_owned();
-            assert!((v - v_fd).norm() < 1e-8 * (1.0 + v.norm()), "ṗ at t = {t}: {v} vs {v_fd}");
+            assert!(
+                (v - v_fd).norm() < 1e-8 * (1.0 + v.norm()),
+                "ṗ at t = {t}: {v} vs {v_fd}"
+            );
             assert!(
                 (now.acceleration - a_fd).norm() < 1e-6 * (1.0 + now.acceleration.norm()),
                 "p̈ at t = {t}: {} vs {a_fd}",
@@ -98,11 +115,15 @@ fn bad_circles_are_errors() {
         (0.1, 1.0, 0.0, "turns"),
         (0.1, 1.0, f64::INFINITY, "turns"),
     ] {
-        let err = CartesianPath::circle(&center, radius, tf, turns, q).unwrap_err().to_string();
+        let err = CartesianPath::circle(&center, radius, tf, turns, q)
+            .unwrap_err()
+            .to_string();
         assert!(err.contains(what), "({radius}, {tf}, {turns}): {err}");
     }
     let mut nan = center;
     nan.translation.vector.x = f64::NAN;
-    let err = CartesianPath::circle(&nan, 0.1, 1.0, 1.0, q).unwrap_err().to_string();
+    let err = CartesianPath::circle(&nan, 0.1, 1.0, 1.0, q)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("center"), "{err}");
 }

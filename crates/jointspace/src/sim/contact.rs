@@ -102,7 +102,9 @@ impl Plane {
         if (length - 1.0).abs() > 1e-9 {
             return Err(Error::invalid_argument(
                 name,
-                format!("the normal has length {length}; it must be a unit vector (Plane::new normalises it)"),
+                format!(
+                    "the normal has length {length}; it must be a unit vector (Plane::new normalises it)"
+                ),
             ));
         }
         if !(self.stiffness.is_finite() && self.stiffness > 0.0) {

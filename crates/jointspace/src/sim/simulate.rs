@@ -16,8 +16,8 @@
 //!    tachometer q̇; a position-only joint's velocity is the backward difference of its sensed q
 //!    over the control period (digital) or exact (continuous). The
 //!    [`crate::drives::WrenchSensor`] reads u minus the tool-wrench disturbance, plus noise,
-//!    through its low-pass filter: digital, the filter's exact step over the control period
-//!    with the input held; continuous, ẏ = 2π f_c (u + noise − y) integrated with the plant
+//!    through its low-pass filter (starting at rest, y = 0): digital, y(t_k) is the filter's
+//!    exact step from t_k − T with the input sampled then held; continuous, ẏ = 2π f_c (u + noise − y) integrated with the plant
 //!    (noise drawn at every stage, like the joint sensors'), or u + noise without a filter.
 //! 2. **Control.** `control_dt = None` (continuous): the controller runs at every integrator
 //!    stage on the sensed state (no hold), and ż is integrated with the plant — the
@@ -447,8 +447,10 @@ struct Loop<'a> {
     /// The contacts at the last evaluation, and their joint torques Jₚᵀ f (length n).
     contacts: ArmContacts,
     contact_tau: Vec<f64>,
-    /// The wrench sensor's reading the controller sees (`None` without a sensor).
+    /// The wrench sensor's reading the controller sees (`None` without a sensor), and its
+    /// true input at the last digital control instant (zero before the run).
     wrench_s: Option<Vector6<f64>>,
+    wrench_input: Vector6<f64>,
     /// Digital sensing: the hold with delay over [q_s, q̇_s] (2n), the sample being pushed and
     /// the previous sensed q for backward differences.
     hold: SampleHold,
@@ -505,6 +507,7 @@ impl<'a> Loop<'a> {
             contacts: ArmContacts::new(options.contact_points.len()),
             contact_tau: vec![0.0; n],
             wrench_s: options.wrench_sensor.map(|_| Vector6::zeros()),
+            wrench_input: Vector6::zeros(),
             hold: SampleHold::new(2 * n, plan.delay),
             sample: vec![0.0; 2 * n],
             previous_q: vec![0.0; n],
@@ -660,7 +663,12 @@ impl<'a> Loop<'a> {
         self.evaluate_contacts(&x[..n], &x[n..2 * n])?;
         if let (Some(sensor), Some(y)) = (&self.options.wrench_sensor, self.wrench_s.as_mut()) {
             let u = self.contacts.tool_wrench - self.tool_wrench.unwrap_or_else(Vector6::zeros);
-            sensor.sample(y, &u, period, &mut self.sensor_noise);
+            match sensor.cutoff_hz {
+                // y(t_k): the filter's exact step from t_k − T under the input held since then.
+                Some(_) => sensor.sample(y, &self.wrench_input, period, &mut self.sensor_noise),
+                None => *y = sensor.noisy(&u, &mut self.sensor_noise),
+            }
+            self.wrench_input = u;
         }
         let r = self.reference.at(self.plant, self.source, t)?;
         let z = &x[2 * n..2 * n + nz];
@@ -788,15 +796,16 @@ impl<'a> Loop<'a> {
         };
         let u = self.contacts.tool_wrench - self.tool_wrench.unwrap_or_else(Vector6::zeros);
         let noisy = sensor.noisy(&u, &mut self.sensor_noise);
+        if !self.plan.wrench_filter {
+            self.wrench_s = Some(noisy);
+            return;
+        }
         let slots = self.plan.filter_slots();
         let y = Vector6::from_column_slice(&x[slots.clone()]);
-        match sensor.rate(&y, &noisy) {
-            Some(rate) => {
-                dx[slots].copy_from_slice(rate.as_slice()); // ẏ = 2π f_c (u + noise − y)
-                self.wrench_s = Some(y);
-            }
-            None => self.wrench_s = Some(noisy),
+        if let Some(rate) = sensor.rate(&y, &noisy) {
+            dx[slots].copy_from_slice(rate.as_slice()); // ẏ = 2π f_c (u + noise − y)
         }
+        self.wrench_s = Some(y);
     }
 
     /// The surfaces' forces on the contact points at (`q`, `qd`) and their joint torques.
