@@ -90,7 +90,7 @@ fn bisect(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
 /// ω_d = √(k/m − σ²)) δ = v_in e^(−σt) sin(ω_d t) / ω_d. It leaves when the contact force
 /// k δ + b δ̇ first returns to zero (the surface never pulls), found here by bisection on the
 /// closed form, with speed |δ̇| there: the restitution e = |δ̇(t_s)| / v_in. The simulated exit
-/// speed (the constant speed of the free flight after it) agrees within 0.5 % (here ~1e-5).
+/// speed (the constant speed of the free flight after it) agrees within 0.5 % (here 3·10⁻⁵).
 #[test]
 fn bounce_has_the_restitution_of_the_spring_damper() {
     let (m, k, b, v_in) = (2.0, 2e4, 40.0, 1.5);

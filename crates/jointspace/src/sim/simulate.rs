@@ -11,14 +11,16 @@
 //! 0. **Contacts.** At every evaluation of ẋ (and at each control instant) each contact point
 //!    ([`SimOptions::contact_points`]) is placed by forward kinematics and pressed on by every
 //!    surface it is behind ([`crate::sim::Plane::force`]); the forces enter the plant as
-//!    τ_c = Σ Jₚᵀ f, and the tool point's give the wrench u the tool exerts on the environment.
+//!    τ_c = Σ Jₚᵀ f, and the tool point's forces give the wrench u the tool exerts on the
+//!    environment.
 //! 1. **Sensing.** Each joint's [`crate::drives::Sensor`] (none: the exact state) gives q, and a
 //!    tachometer q̇; a position-only joint's velocity is the backward difference of its sensed q
 //!    over the control period (digital) or exact (continuous). The
 //!    [`crate::drives::WrenchSensor`] reads u minus the tool-wrench disturbance, plus noise,
 //!    through its low-pass filter (starting at rest, y = 0): digital, y(t_k) is the filter's
-//!    exact step from t_k − T with the input sampled then held; continuous, ẏ = 2π f_c (u + noise − y) integrated with the plant
-//!    (noise drawn at every stage, like the joint sensors'), or u + noise without a filter.
+//!    exact step from t_k − T with the input sampled then held; continuous,
+//!    ẏ = 2π f_c (u + noise − y) integrated with the plant (noise drawn at every stage, like
+//!    the joint sensors'), or u + noise without a filter.
 //! 2. **Control.** `control_dt = None` (continuous): the controller runs at every integrator
 //!    stage on the sensed state (no hold), and ż is integrated with the plant — the
 //!    course's analysis. `control_dt = Some(T)` (digital): at t = kT the sensors are sampled,
@@ -154,8 +156,8 @@ struct Plan {
     delay: usize,
     log_every: usize,
     rows: usize,
-    /// Whether sensors are read at every evaluation (continuous control with sensors), so that
-    /// two evaluations at one state differ by their noise.
+    /// Whether sensors are read at every evaluation (continuous control with joint or wrench
+    /// sensors), so that two evaluations at one state differ by their noise.
     continuous_sensors: bool,
     /// Whether the wrench sensor's filter output y is part of the state (continuous control
     /// with a filtered sensor): its 6 slots follow the currents.
@@ -173,9 +175,7 @@ impl Plan {
         let start = 3 * self.n + self.nz;
         start..self.state_len()
     }
-}
 
-impl Plan {
     fn new(plant: &Model, controller: &dyn Controller, options: &SimOptions) -> Result<Plan> {
         let n = plant.dof();
         controller.check(plant)?;
