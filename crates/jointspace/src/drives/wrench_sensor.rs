@@ -35,13 +35,27 @@ pub struct WrenchSensor {
 
 impl WrenchSensor {
     /// A sensor with per-component noise (N, N·m, ≥ 0) and an optional cutoff (Hz, > 0).
+    ///
+    /// ```
+    /// use jointspace::drives::WrenchSensor;
+    /// use nalgebra::Vector6;
+    /// assert!(WrenchSensor::new(Vector6::repeat(0.1), Some(100.0)).is_ok());
+    /// assert!(WrenchSensor::new(Vector6::repeat(-0.1), None).is_err());
+    /// ```
     pub fn new(noise: Vector6<f64>, cutoff_hz: Option<f64>) -> Result<WrenchSensor> {
         let sensor = WrenchSensor { noise, cutoff_hz };
         sensor.check()?;
         Ok(sensor)
     }
 
-    /// Checks the noise and cutoff.
+    /// Checks the noise and cutoff (the fields are public, so the simulator checks again).
+    ///
+    /// ```
+    /// use jointspace::drives::WrenchSensor;
+    /// use nalgebra::Vector6;
+    /// let sensor = WrenchSensor { noise: Vector6::zeros(), cutoff_hz: Some(f64::NAN) };
+    /// assert!(sensor.check().unwrap_err().to_string().contains("cutoff"));
+    /// ```
     pub fn check(&self) -> Result<()> {
         if self.noise.iter().any(|s| !(s.is_finite() && *s >= 0.0)) {
             return Err(Error::invalid_argument(

@@ -122,6 +122,13 @@ impl Plane {
     }
 
     /// Penetration δ = (p₀ − p)·n of the point `p` (m; > 0 behind the surface).
+    ///
+    /// ```
+    /// use jointspace::sim::Plane;
+    /// use nalgebra::Vector3;
+    /// let wall = Plane::new(Vector3::new(1.0, 0.0, 0.0), -Vector3::x(), 1e4, 0.0).unwrap();
+    /// assert!((wall.penetration(&Vector3::new(1.002, 0.5, 0.0)) - 0.002).abs() < 1e-15);
+    /// ```
     pub fn penetration(&self, p: &Vector3<f64>) -> f64 {
         (self.point - p).dot(&self.normal)
     }
@@ -129,6 +136,15 @@ impl Plane {
     /// The force the surface exerts on a point at `p` moving at `v` (world frame, N), `None`
     /// when the point is not in contact (δ ≤ 0, or pulling away fast enough that the
     /// spring-damper would pull).
+    ///
+    /// ```
+    /// use jointspace::sim::Plane;
+    /// use nalgebra::Vector3;
+    /// let floor = Plane::new(Vector3::zeros(), Vector3::z(), 1e4, 100.0).unwrap();
+    /// let inside = Vector3::new(0.0, 0.0, -0.001); // δ = 1 mm: k δ = 10 N
+    /// assert!(floor.force(&inside, &Vector3::new(0.0, 0.0, 0.05)).is_some()); // 10 − 5 N
+    /// assert!(floor.force(&inside, &Vector3::new(0.0, 0.0, 0.2)).is_none()); // would pull
+    /// ```
     pub fn force(&self, p: &Vector3<f64>, v: &Vector3<f64>) -> Option<Vector3<f64>> {
         let depth = self.penetration(p);
         if depth <= 0.0 {
@@ -173,6 +189,13 @@ impl ContactPoint {
     }
 
     /// Errors unless the point exists on `model`.
+    ///
+    /// ```
+    /// use jointspace::{model::zoo, sim::ContactPoint};
+    /// let arm = zoo::planar_2r(1.0, 1.0).unwrap();
+    /// assert!(ContactPoint::Tool.check(&arm).is_ok());
+    /// assert!(ContactPoint::Frame(arm.frames().len()).check(&arm).is_err());
+    /// ```
     pub fn check(&self, model: &Model) -> Result<()> {
         match *self {
             ContactPoint::Tool => Ok(()),
