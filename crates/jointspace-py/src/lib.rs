@@ -29,6 +29,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<ik_result::PyIkSolution>()?;
     m.add_class::<ik_result::PyIkSolutions>()?;
     m.add_function(wrap_pyfunction!(model::zoo_model, m)?)?;
+    m.add_function(wrap_pyfunction!(model::model_from_json, m)?)?;
     m.add_function(wrap_pyfunction!(model::zoo_entries, m)?)?;
     m.add_function(wrap_pyfunction!(model::model_from_dh, m)?)?;
     m.add_function(wrap_pyfunction!(model::dh_convention, m)?)?;

@@ -52,6 +52,18 @@ impl PyModel {
         }
     }
 
+    /// The model as JSON: exact (numbers round-trip), what `pickle` and Dask send.
+    fn to_json(&self) -> String {
+        self.model.to_json()
+    }
+
+    /// Pickles by value: `model_from_json(self.to_json(), type(self))`.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String, Bound<'py, PyAny>))> {
+        let py = slf.py();
+        let rebuild = py.import("jointspace._core")?.getattr("model_from_json")?;
+        Ok((rebuild, (slf.borrow().model.to_json(), slf.get_type().into_any())))
+    }
+
     /// Degrees of freedom n.
     #[getter]
     fn n(&self) -> usize {
@@ -466,5 +478,21 @@ fn parse_inertia(value: &Bound<'_, PyAny>, i: usize) -> PyResult<[f64; 9]> {
             i,
             format!("I has shape {shape:?}, expected (3, 3), (6,) [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] or (3,)"),
         )),
+    }
+}
+
+/// A model from the JSON of `Model.to_json()` (checked as a new model is), as an instance of
+/// `cls` (a subclass such as `jointspace.Robot`; default `_core.Model`).
+#[pyfunction]
+#[pyo3(signature = (text, cls = None))]
+pub fn model_from_json<'py>(
+    py: Python<'py>,
+    text: &str,
+    cls: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let model = Bound::new(py, PyModel::wrap(Model::from_json(text).py()?))?.into_any();
+    match cls {
+        Some(cls) if !cls.is(&model.get_type()) => cls.call1((model,)),
+        _ => Ok(model),
     }
 }

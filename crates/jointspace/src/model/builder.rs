@@ -216,7 +216,7 @@ impl ModelBuilder {
     }
 }
 
-fn validate_joint(i: usize, joint: &Joint, earlier: &[Joint]) -> Result<()> {
+pub(crate) fn validate_joint(i: usize, joint: &Joint, earlier: &[Joint]) -> Result<()> {
     let label = joint_label(i, &joint.name);
     if let Some(p) = joint.parent
         && p >= i
@@ -264,7 +264,7 @@ fn validate_joint(i: usize, joint: &Joint, earlier: &[Joint]) -> Result<()> {
     check_pose_finite(&label, &joint.link_frame)
 }
 
-fn validate_inertial(i: usize, joint: &Joint, inertial: &Inertial) -> Result<()> {
+pub(crate) fn validate_inertial(i: usize, joint: &Joint, inertial: &Inertial) -> Result<()> {
     let label = format!("link {} (of {})", i + 1, joint_label(i, &joint.name));
     if !inertial.mass.is_finite() || inertial.mass < 0.0 {
         return Err(Error::invalid_model(format!(
@@ -291,7 +291,7 @@ fn validate_inertial(i: usize, joint: &Joint, inertial: &Inertial) -> Result<()>
     Ok(())
 }
 
-fn check_pose_finite(label: &str, pose: &Pose) -> Result<()> {
+pub(crate) fn check_pose_finite(label: &str, pose: &Pose) -> Result<()> {
     if pose
         .rotation
         .matrix()

@@ -14,7 +14,7 @@ use crate::error::{Error, Result};
 use crate::spatial::{Inertial, Pose, rot_x, rot_z, transl};
 
 /// Which DH convention a table uses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum DhConvention {
     /// ⁱ⁻¹Tᵢ = Rz(θᵢ) Tz(dᵢ) Tx(aᵢ) Rx(αᵢ).
     Standard,
@@ -44,7 +44,7 @@ impl DhConvention {
 /// One row of a DH table: one joint and the link it moves.
 ///
 /// Lengths in m, angles in rad. In the modified convention `a` and `alpha` are aᵢ₋₁, αᵢ₋₁.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DhRow {
     /// Link length a, m.
     pub a: f64,
@@ -152,7 +152,7 @@ impl DhRow {
 }
 
 /// A DH table: the convention and one row per joint, for a serial chain.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DhTable {
     /// Standard or modified.
     pub convention: DhConvention,

@@ -3,7 +3,7 @@
 use crate::spatial::Pose;
 
 /// How a joint moves along its local z axis.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum JointKind {
     /// Rotation about local z by q (rad).
     Revolute,
@@ -22,15 +22,19 @@ impl JointKind {
 }
 
 /// Position, velocity and effort limits of a joint. Unlimited values are infinite.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Limits {
     /// Lowest position, rad or m.
+    #[serde(with = "super::serial::unbounded")]
     pub lower: f64,
     /// Highest position, rad or m.
+    #[serde(with = "super::serial::unbounded")]
     pub upper: f64,
     /// Largest |q̇|, rad/s or m/s.
+    #[serde(with = "super::serial::unbounded")]
     pub velocity: f64,
     /// Largest |τ|, N·m or N.
+    #[serde(with = "super::serial::unbounded")]
     pub effort: f64,
 }
 
@@ -68,7 +72,7 @@ impl Limits {
 /// τ_f(q̇) = (b + η² b_m) q̇ + c⁺ (q̇ > 0) or c⁻ (q̇ < 0), with b = `viscous`, b_m =
 /// `motor_viscous`, c± = `coulomb_positive`/`coulomb_negative` (c⁻ ≤ 0), and the rotor adds
 /// η² I_m to M's diagonal (η = `gear_ratio`, I_m = `rotor_inertia`).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Drive {
     /// Viscous friction at the joint, N·m·s/rad or N·s/m.
     pub viscous: f64,
@@ -134,7 +138,7 @@ impl Drive {
 /// assert!((m.no_load_speed(24.0) - 480.0).abs() < 1e-12); // v / k_e, rad/s
 /// assert!((m.stall_torque(24.0) - 1.2).abs() < 1e-12); // k_m v / r_a, N·m
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DcMotor {
     /// Torque constant k_m, N·m/A (τ_m = k_m i).
     pub km: f64,
@@ -149,8 +153,10 @@ pub struct DcMotor {
     /// Rotor bearing damping b_m, N·m·s/rad, motor side.
     pub rotor_damping: f64,
     /// Largest |v| the amplifier gives, V (> 0; infinite for none).
+    #[serde(with = "super::serial::unbounded")]
     pub v_max: f64,
     /// Largest |i| the current loop asks for, A (> 0; infinite for none).
+    #[serde(with = "super::serial::unbounded")]
     pub i_max: f64,
     /// Bandwidth ω_c of the current loop, rad/s (> 0): the loop's proportional gain is
     /// K = ω_c L_a − r_a (at least 0), so that the unsaturated current error decays as
@@ -224,7 +230,7 @@ impl DcMotor {
 /// ᵖT_i(q) = placement · Rz(q) or placement · Tz(q) (DESIGN doctrine 3).
 /// `link_frame` places the user's link frame {i} (a DH frame, a URDF link) in the joint
 /// frame; it is the identity for modified DH and for URDF joints whose axis is z.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Joint {
     /// Joint name, unique in the model.
     pub name: String,

@@ -9,6 +9,7 @@ pub mod builder;
 pub mod dh;
 pub mod dh_from_axes;
 pub mod joint;
+pub(crate) mod serial;
 pub mod urdf;
 pub mod visual;
 pub mod zoo;
@@ -26,7 +27,7 @@ use crate::spatial::inertia::parallel_axis;
 use crate::spatial::{Inertial, Pose};
 
 /// A named frame fixed to a link: a tool point, a sensor, a URDF link merged by a fixed joint.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Frame {
     /// Frame name.
     pub name: String,
@@ -37,7 +38,7 @@ pub struct Frame {
 }
 
 /// A named joint configuration such as `qz` (all zero) or `qr` (ready).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Configuration {
     /// Name, e.g. `"qr"`.
     pub name: String,
@@ -49,7 +50,7 @@ pub struct Configuration {
 /// link each joint moves, base and tool transforms, named configurations and frames.
 ///
 /// Build one with [`ModelBuilder`], [`DhTable::to_model`] or the [`zoo`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Model {
     pub(crate) name: String,
     pub(crate) joints: Vec<Joint>,
@@ -57,7 +58,9 @@ pub struct Model {
     pub(crate) inertials: Vec<Inertial>,
     pub(crate) base: Pose,
     pub(crate) tool: Pose,
-    /// ʲT_tool for the tip joint j: link frame and tool combined, precomputed.
+    /// ʲT_tool for the tip joint j: link frame and tool combined, precomputed (not stored in
+    /// [`Model::to_json`]: recomputed on reading).
+    #[serde(skip, default = "Pose::identity")]
     pub(crate) tip_from_joint: Pose,
     pub(crate) tip: usize,
     pub(crate) gravity: Vector3<f64>,

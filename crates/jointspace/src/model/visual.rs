@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use crate::spatial::Pose;
 
 /// The shape of a visual.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Geometry {
     /// A box with edge lengths (x, y, z), m, centred on its frame.
     Box {
@@ -44,7 +44,7 @@ pub enum Geometry {
 }
 
 /// A visual shape fixed to a link.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Visual {
     /// Name of the link (frame) it belongs to.
     pub link: String,

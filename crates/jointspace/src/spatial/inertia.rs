@@ -6,7 +6,7 @@ use super::Pose;
 
 /// Mass (kg), centre of mass (m) and inertia tensor about the centre of mass (kg·m²) of a
 /// body, both expressed in the body's frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Inertial {
     /// Mass in kg.
     pub mass: f64,
