@@ -4,7 +4,7 @@
 use nalgebra::{DVector, Matrix3, Matrix6, Vector6};
 
 use super::cartesian::{
-    add_null_damping, check_cartesian_reference, damped_inverse, j_times, jt_times, pose_error,
+    add_null_damping, add_null_space_torque, check_cartesian_reference, damped_inverse, j_times, jt_times, pose_error,
     ratio_of,
 };
 use super::constraints::{ConstraintFrame, DIRECTION_NAMES, TaskConstraints};
@@ -114,7 +114,9 @@ impl HybridGains {
 ///   wrench f_f − F_s would accelerate them by S Λ⁻¹_c (f_f − F_s); a_c = −S Λ⁻¹_c (f_f − F_s)
 ///   cancels that (and friction along the surface, part of F_s);
 /// - F = Mₓ R (a_p + a_f + a_c) + R f_f + Vₓ + Gₓ (world), τ = Jᵀ F, plus for n > 6 the
-///   null-space damping of [`super::CartesianComputedTorque`].
+///   null-space damping of [`super::CartesianComputedTorque`] and the null space's share
+///   (I − Jᵀ J̄ᵀ) h of the bias h = V + G + F̂, which Jᵀ(Vₓ + Gₓ) leaves out (so the
+///   self-motion does not sag under gravity).
 ///
 /// The position directions then follow ë + K_v ė + K_p e = 0 whatever the force does, and
 /// each force direction obeys m ẍ + m K_vf ẋ + (1 + K_pf) k_e x = (1 + K_pf) F_d + K_if z
@@ -145,7 +147,9 @@ pub struct HybridPositionForce {
     gains: HybridGains,
     null_damping: f64,
     options: DynamicsOptions,
+    /// M̂ q̇ and h (length n), scratch.
     m_qd: DVector<f64>,
+    bias: DVector<f64>,
     report: SingularityReport,
 }
 
@@ -184,6 +188,7 @@ impl HybridPositionForce {
         Ok(HybridPositionForce {
             ws: DynamicsWorkspace::new(&model),
             m_qd: DVector::zeros(n),
+            bias: DVector::zeros(n),
             frame,
             task,
             gains,
@@ -291,7 +296,12 @@ impl Controller for HybridPositionForce {
         // F = Mₓ R a + R f_f + Vₓ + Gₓ, Vₓ + Gₓ = Mₓ (−J̇q̇ + J M⁻¹ (V + G))
         let f = mx * (r * a - terms.jdot_qd + terms.velocity + terms.gravity) + r * f_f;
         jt_times(&self.ws.jacobian, &f, tau); // τ = Jᵀ F
-        if n > 6 && self.null_damping > 0.0 {
+        if n > 6 {
+            // the null space's share of h = V + G + F̂, which Jᵀ(Vₓ + Gₓ) leaves out
+            for i in 0..n {
+                self.bias[i] = self.ws.velocity[i] + self.ws.gravity[i];
+            }
+            add_null_space_torque(&self.ws, &mx, &self.bias, tau);
             let task = mx * jqd; // Mₓ J q̇
             add_null_damping(&self.ws, qd, &task, self.null_damping, &mut self.m_qd, tau);
         }

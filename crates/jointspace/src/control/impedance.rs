@@ -9,10 +9,10 @@
 
 use nalgebra::{DVector, Rotation3, Translation3, Vector3, Vector6};
 
-use super::cartesian::{check_cartesian_reference, damped_inverse, j_times, jt_times, pose_error, ratio_of};
+use super::cartesian::{add_null_space_torque, check_cartesian_reference, damped_inverse, j_times, jt_times, pose_error, ratio_of};
 use super::joint::{check_io, check_same_arm};
 use super::{CartesianComputedTorque, CartesianGains, Controller, Reference, Sensed, SingularityReport};
-use crate::dynamics::cartesian::{ALL_ROWS, TASK_ROW_NAMES, project, task_terms};
+use crate::dynamics::cartesian::{ALL_ROWS, TASK_ROW_NAMES, task_terms};
 use crate::dynamics::{DynamicsOptions, DynamicsWorkspace};
 use crate::error::{Error, Result, check_finite};
 use crate::model::Model;
@@ -71,8 +71,9 @@ fn sensed_wrench(law: &str, sensed: &Sensed<'_>) -> Result<Vector6<f64>> {
 /// gives M_d ë + B_d ė + K_d e = F_ext. By default M_d = Λ(q), the arm's own task inertia:
 /// F_ext then cancels, F = Λ ẍ_d − B_d ė − K_d e + μ + p, and no wrench sensor is needed
 /// ([`Impedance::with_inertia`] sets a diagonal M_d, which reads the sensor). On a redundant
-/// arm the posture term τ += (I − Jᵀ J̄ᵀ)(K_n (q_d − q) − D_n q̇), J̄ = M⁻¹ Jᵀ Λ (dynamically
-/// consistent), acts in the null space only.
+/// arm the posture term τ += (I − Jᵀ J̄ᵀ)(h + K_n (q_d − q) − D_n q̇), J̄ = M⁻¹ Jᵀ Λ
+/// (dynamically consistent; h = V + G + F̂, the part of the arm's bias Jᵀ(μ + p) misses), acts
+/// in the null space only.
 ///
 /// ```
 /// use jointspace::{control::*, model::zoo, Data, kinematics::forward_kinematics};
@@ -195,15 +196,14 @@ impl Controller for Impedance {
         };
         jt_times(&self.ws.jacobian, &f, tau); // τ = Jᵀ F
         if n > 6 {
-            // v = K_n (q_d − q) − D_n q̇; τ += v − Jᵀ Λ J M⁻¹ v = (I − Jᵀ J̄ᵀ) v
+            // v = h + K_n (q_d − q) − D_n q̇ (h = V + G + F̂ of the null space, which Jᵀ(μ + p)
+            // leaves out); τ += (I − Jᵀ J̄ᵀ) v
             for i in 0..n {
-                self.posture[i] = self.kn * (reference.q[i] - q[i]) - self.dn * qd[i];
+                self.posture[i] = self.ws.velocity[i] + self.ws.gravity[i]
+                    + self.kn * (reference.q[i] - q[i])
+                    - self.dn * qd[i];
             }
-            let task = lambda * project(&self.ws.m_inv_jt, &self.posture); // Λ J M⁻¹ v
-            for i in 0..n {
-                let jt_task: f64 = (0..6).map(|r| self.ws.jacobian[(r, i)] * task[r]).sum();
-                tau[i] += self.posture[i] - jt_task;
-            }
+            add_null_space_torque(&self.ws, &lambda, &self.posture, tau);
         }
         Ok(())
     }
