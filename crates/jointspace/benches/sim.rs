@@ -1,16 +1,24 @@
 //! Criterion benchmark of the closed-loop simulator: steps per second of a 7-DoF arm (the
 //! Franka Panda from the zoo) under exact computed torque (a bench-local controller: inverse
-//! dynamics with friction and armature), RK4, control_dt = dt, following a quintic.
+//! dynamics with friction and armature), RK4, control_dt = dt, following a quintic; and the
+//! same arm under hybrid position/force control pressing a plane (k_e = 1e4 N/m) while it
+//! strokes along it (a Cartesian line, so inverse kinematics at every control instant).
 
 use std::hint::black_box;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use jointspace::control::{Controller, Reference, Sensed};
+use jointspace::control::{
+    ConstraintFrame, Controller, HybridGains, HybridPositionForce, Reference, Sensed, TaskConstraints,
+};
+use jointspace::drives::WrenchSensor;
 use jointspace::dynamics::{DynamicsOptions, DynamicsWorkspace, inverse_dynamics};
+use jointspace::kinematics::forward_kinematics;
 use jointspace::model::zoo;
-use jointspace::sim::{ReferenceSource, SimOptions, simulate};
-use jointspace::trajectory::quintic;
-use jointspace::{Model, Result};
+use jointspace::sim::{Plane, ReferenceSource, SimOptions, WrenchProfile, simulate};
+use jointspace::spatial::transl;
+use jointspace::trajectory::{CartesianPath, Orientation, TimeScaling, quintic};
+use jointspace::{Data, Model, Result};
+use nalgebra::{Vector3, Vector6};
 
 /// τ = inverse_dynamics(q, q̇, q̈_d + kv ė + kp e) with the plant's own model.
 struct ComputedTorque {
@@ -91,6 +99,31 @@ fn bench(c: &mut Criterion) {
     group.bench_function(
         format!("{}_computed_torque_rk4_continuous_{steps}_steps", plant.name()),
         |b| b.iter(|| simulate(black_box(&plant), &mut controller, &reference, &continuous).unwrap()),
+    );
+    let mut data = Data::new(&plant);
+    forward_kinematics(&plant, &mut data, &q0).unwrap();
+    let start = data.tool_pose;
+    let stroke = CartesianPath::line(
+        &start,
+        &(transl(0.0, 0.05, 0.0) * start),
+        1.0,
+        TimeScaling::Quintic,
+        Orientation::AxisAngle,
+    )
+    .unwrap();
+    let task = TaskConstraints::new(&[0, 1, 3, 4, 5], &[2]).unwrap();
+    let gains = HybridGains::for_environment(30.0, 1e4, 3.0, 1.0, 0.0).unwrap();
+    let mut hybrid = HybridPositionForce::new(plant.clone(), ConstraintFrame::Tool, task, gains).unwrap();
+    let contact = SimOptions {
+        surfaces: vec![Plane::new(start.translation.vector, Vector3::z(), 1e4, 0.0).unwrap()],
+        wrench_sensor: Some(WrenchSensor::new(Vector6::repeat(0.05), Some(200.0)).unwrap()),
+        wrench_reference: WrenchProfile::constant(Vector6::new(0.0, 0.0, -10.0, 0.0, 0.0, 0.0)),
+        ..options.clone()
+    };
+    let stroke = ReferenceSource::Cartesian(stroke);
+    group.bench_function(
+        format!("{}_hybrid_in_contact_rk4_{steps}_steps", plant.name()),
+        |b| b.iter(|| simulate(black_box(&plant), &mut hybrid, &stroke, &contact).unwrap()),
     );
     group.finish();
 }

@@ -9,7 +9,9 @@ use jointspace::Model;
 use jointspace::control::*;
 use jointspace::drives::WrenchSensor;
 use jointspace::model::{Drive, Joint, JointKind, Limits, ModelBuilder, zoo};
-use jointspace::sim::{Disturbance, DisturbanceKind, Plane, ReferenceSource, SimLog, SimOptions, WrenchProfile, simulate};
+use jointspace::sim::{
+    Disturbance, DisturbanceKind, Plane, ReferenceSource, SimLog, SimOptions, WrenchProfile, simulate,
+};
 use jointspace::spatial::{Inertial, Pose, rot_y};
 use nalgebra::{DVector, Matrix3, Rotation3, Translation3, Vector3, Vector6};
 
@@ -54,7 +56,13 @@ fn press(law: &mut MassSpringForce, f_dist: f64, tf: f64) -> SimLog {
         }],
         ..SimOptions::default()
     };
-    simulate(&plant, law, &ReferenceSource::Setpoint(DVector::zeros(1)), &options).unwrap()
+    simulate(
+        &plant,
+        law,
+        &ReferenceSource::Setpoint(DVector::zeros(1)),
+        &options,
+    )
+    .unwrap()
 }
 
 /// e_f = f_d − f_e at every log row, f_e what the tool exerts on the wall along +x.
@@ -98,8 +106,15 @@ fn steady_state_force_errors_are_the_courses() {
 #[test]
 fn model_law_force_error_has_the_designed_frequency_and_damping() {
     let (wn, zeta) = (20.0, 0.4);
-    let mut controller =
-        MassSpringForce::new(slide(), ForceLaw::Model, MASS, STIFFNESS, wn * wn, 2.0 * zeta * wn).unwrap();
+    let mut controller = MassSpringForce::new(
+        slide(),
+        ForceLaw::Model,
+        MASS,
+        STIFFNESS,
+        wn * wn,
+        2.0 * zeta * wn,
+    )
+    .unwrap();
     let log = press(&mut controller, 0.0, 2.0);
     let e = force_error(&log);
     let h = log.t[1] - log.t[0];
@@ -119,8 +134,14 @@ fn model_law_force_error_has_the_designed_frequency_and_damping() {
     let b = (s11 * r2 - s12 * r1) / det;
     let (wn_fit, zeta_fit) = (b.sqrt(), a / (2.0 * b.sqrt()));
     eprintln!("fitted ωn = {wn_fit:.5} rad/s (designed {wn}), ζ = {zeta_fit:.5} (designed {zeta})");
-    assert!((wn_fit / wn - 1.0).abs() < 0.01, "ωn = {wn_fit:.4} rad/s, designed {wn}");
-    assert!((zeta_fit / zeta - 1.0).abs() < 0.01, "ζ = {zeta_fit:.4}, designed {zeta}");
+    assert!(
+        (wn_fit / wn - 1.0).abs() < 0.01,
+        "ωn = {wn_fit:.4} rad/s, designed {wn}"
+    );
+    assert!(
+        (zeta_fit / zeta - 1.0).abs() < 0.01,
+        "ζ = {zeta_fit:.4}, designed {zeta}"
+    );
     // and the error starts at f_d and dies out
     assert!((e[0] - FORCE).abs() < 1e-9 && e.last().unwrap().abs() < 1e-3);
 }
@@ -146,7 +167,12 @@ fn bad_force_control_input_is_a_clear_error() {
     // a force law without a sensor in the run
     let options = SimOptions::default();
     let mut no_sensor = ok.clone();
-    let err = message(simulate(&arm, &mut no_sensor, &ReferenceSource::Setpoint(DVector::zeros(1)), &options));
+    let err = message(simulate(
+        &arm,
+        &mut no_sensor,
+        &ReferenceSource::Setpoint(DVector::zeros(1)),
+        &options,
+    ));
     assert!(err.contains("wrench sensor"), "{err}");
     // selections: outside the six directions, overlapping, incomplete
     assert!(message(TaskConstraints::new(&[0, 1, 3, 4, 5], &[6])).contains("outside the six directions"));
@@ -161,21 +187,43 @@ fn bad_force_control_input_is_a_clear_error() {
     let mirror = Rotation3::from_matrix_unchecked(Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, 1.0)));
     let frame = ConstraintFrame::Fixed(Pose::from_parts(Translation3::identity(), mirror));
     assert!(message(HybridPositionForce::new(panda.clone(), frame, task, gains)).contains("det"));
-    let frame = ConstraintFrame::Fixed(Pose::from_parts(Translation3::new(f64::NAN, 0.0, 0.0), Rotation3::identity()));
+    let frame = ConstraintFrame::Fixed(Pose::from_parts(
+        Translation3::new(f64::NAN, 0.0, 0.0),
+        Rotation3::identity(),
+    ));
     assert!(message(HybridPositionForce::new(panda.clone(), frame, task, gains)).contains("non-finite"));
     // hybrid: bad gains, too few joints for the six directions
     assert!(message(HybridGains::new(20.0, -1.0, 100.0, 1.0)).contains("kpf = -1"));
     assert!(message(HybridGains::new(0.0, 1.0, 100.0, 1.0)).contains("wn"));
     assert!(message(HybridGains::for_environment(20.0, 1e4, 0.0, 1.0, 1.0)).contains("mass"));
     let planar = zoo::planar_3r(1.0, 1.0, 0.5).unwrap();
-    let err = message(HybridPositionForce::new(planar.clone(), ConstraintFrame::Tool, task, gains));
+    let err = message(HybridPositionForce::new(
+        planar.clone(),
+        ConstraintFrame::Tool,
+        task,
+        gains,
+    ));
     assert!(err.contains("has 3 joints"), "{err}");
     // impedance and admittance: too few joints, bad diagonals, partial inner mask, wrong plant
     let d = Vector6::repeat(10.0);
     assert!(message(Impedance::new(planar.clone(), d, d)).contains("has 3 joints"));
     assert!(message(Impedance::new(panda.clone(), d, -d)).contains("kd = -10"));
-    assert!(message(Impedance::new(panda.clone(), d, d).unwrap().with_inertia(Vector6::zeros())).contains("md = 0"));
-    assert!(message(Impedance::new(panda.clone(), d, d).unwrap().with_posture(-1.0, 0.0)).contains("kn"));
+    assert!(
+        message(
+            Impedance::new(panda.clone(), d, d)
+                .unwrap()
+                .with_inertia(Vector6::zeros())
+        )
+        .contains("md = 0")
+    );
+    assert!(
+        message(
+            Impedance::new(panda.clone(), d, d)
+                .unwrap()
+                .with_posture(-1.0, 0.0)
+        )
+        .contains("kn")
+    );
     let inner = CartesianGains::critical(30.0).unwrap();
     let xyz = inner.with_mask([true, true, true, false, false, false]).unwrap();
     assert!(message(Admittance::new(panda.clone(), d, d, d, xyz)).contains("all six"));

@@ -49,7 +49,7 @@ fn setup() -> Setup {
         armature: true,
         ..DynamicsOptions::default()
     };
-    let mx = cartesian_dynamics(&plant, &mut ws, q0.as_slice(), &vec![0.0; 7], &options)
+    let mx = cartesian_dynamics(&plant, &mut ws, q0.as_slice(), &[0.0; 7], &options)
         .unwrap()
         .mx;
     let mass = 1.0 / mx.try_inverse().unwrap()[(2, 2)];
@@ -75,9 +75,19 @@ struct Outcome {
 /// its tool point while stroking `STROKE` along world y, hybrid-controlled every `control_dt`
 /// with force gain `kpf` (the force loop critically damped for `ke`), F_d ramped to `PRESS`
 /// over 0.1 s, and to 2·PRESS at STEP_AT if `step`.
-fn press_and_stroke(ke: f64, control_dt: f64, dt: f64, kpf: f64, sensor: WrenchSensor, step: bool) -> Result<Outcome> {
+fn press_and_stroke(
+    ke: f64,
+    control_dt: f64,
+    dt: f64,
+    kpf: f64,
+    sensor: WrenchSensor,
+    step: bool,
+) -> Result<Outcome> {
     let s = setup();
-    let surface = Pose::from_parts(Translation3::from(s.start.translation.vector), nalgebra::Rotation3::identity());
+    let surface = Pose::from_parts(
+        Translation3::from(s.start.translation.vector),
+        nalgebra::Rotation3::identity(),
+    );
     let task = TaskConstraints::new(&[0, 1, 3, 4, 5], &[2])?;
     let gains = HybridGains::for_environment(30.0, ke, s.mass, kpf, 0.0)?;
     let mut law = HybridPositionForce::new(s.plant.clone(), ConstraintFrame::Fixed(surface), task, gains)?;
@@ -86,7 +96,12 @@ fn press_and_stroke(ke: f64, control_dt: f64, dt: f64, kpf: f64, sensor: WrenchS
         s.start.rotation,
     );
     // rest while the force builds, stroke, rest (LSPB via poses, Craig §7.5)
-    let path = CartesianPath::via(&[s.start, s.start, goal, goal], &[0.0, HOLD, HOLD + STROKE_TIME, RUN], 2.0, 2.0)?;
+    let path = CartesianPath::via(
+        &[s.start, s.start, goal, goal],
+        &[0.0, HOLD, HOLD + STROKE_TIME, RUN],
+        2.0,
+        2.0,
+    )?;
     let down = |f: f64| Vector6::new(0.0, 0.0, -f, 0.0, 0.0, 0.0);
     let (times, values) = if step {
         (
@@ -106,7 +121,12 @@ fn press_and_stroke(ke: f64, control_dt: f64, dt: f64, kpf: f64, sensor: WrenchS
         wrench_reference: WrenchProfile::piecewise_linear(times, values)?,
         ..SimOptions::default()
     };
-    let log = simulate(&s.plant, &mut law, &ReferenceSource::Cartesian(path.clone()), &options)?;
+    let log = simulate(
+        &s.plant,
+        &mut law,
+        &ReferenceSource::Cartesian(path.clone()),
+        &options,
+    )?;
     let (mut sum, mut count, mut path_error) = (0.0, 0, 0.0f64);
     for k in 0..log.len() {
         let t = log.t[k];
@@ -135,10 +155,12 @@ fn exact() -> WrenchSensor {
 
 /// The tool's position along the plane at every log row, m.
 fn tangential(log: &SimLog) -> Vec<[f64; 2]> {
-    (0..log.len()).map(|k| {
-        let pose = log.row(&log.pose, k);
-        [pose[3], pose[7]]
-    }).collect()
+    (0..log.len())
+        .map(|k| {
+            let pose = log.row(&log.pose, k);
+            [pose[3], pose[7]]
+        })
+        .collect()
 }
 
 /// For k_e from 1e3 to 1e6 N/m at 1 kHz control (the force loop critically damped for each
@@ -157,15 +179,33 @@ fn hybrid_holds_force_and_path_from_soft_to_stiff_at_1_khz() {
             .fold(0.0, f64::max);
         eprintln!(
             "k_e {ke:.0e} N/m, K_pf {kpf}: force RMS {:.4} %, path {:.4} mm; after the step: force RMS {:.4} %, path moved {:.5} mm",
-            100.0 * steady.force_rms, 1e3 * steady.path_error, 100.0 * stepped.force_rms, 1e3 * moved
+            100.0 * steady.force_rms,
+            1e3 * steady.path_error,
+            100.0 * stepped.force_rms,
+            1e3 * moved
         );
-        assert!(steady.force_rms < 0.02 && stepped.force_rms < 0.02, "k_e {ke:.0e}: force RMS {} / {}", steady.force_rms, stepped.force_rms);
-        assert!(steady.path_error < 1e-3, "k_e {ke:.0e}: path error {} m", steady.path_error);
-        assert!(moved < 0.2e-3, "k_e {ke:.0e}: the force step moved the path by {moved} m");
+        assert!(
+            steady.force_rms < 0.02 && stepped.force_rms < 0.02,
+            "k_e {ke:.0e}: force RMS {} / {}",
+            steady.force_rms,
+            stepped.force_rms
+        );
+        assert!(
+            steady.path_error < 1e-3,
+            "k_e {ke:.0e}: path error {} m",
+            steady.path_error
+        );
+        assert!(
+            moved < 0.2e-3,
+            "k_e {ke:.0e}: the force step moved the path by {moved} m"
+        );
         // the step is held: 2·PRESS at the end
         let last = stepped.log.len() - 1;
         let f_n = -stepped.log.row(&stepped.log.contact_force, last)[2];
-        assert!((f_n / (2.0 * PRESS) - 1.0).abs() < 0.02, "k_e {ke:.0e}: {f_n} N after the step");
+        assert!(
+            (f_n / (2.0 * PRESS) - 1.0).abs() < 0.02,
+            "k_e {ke:.0e}: {f_n} N after the step"
+        );
     }
 }
 
@@ -175,8 +215,17 @@ fn hybrid_holds_force_and_path_from_soft_to_stiff_at_1_khz() {
 fn hybrid_tolerates_sensor_noise_and_filter_delay() {
     let sensor = WrenchSensor::new(Vector6::repeat(0.2), Some(200.0)).unwrap();
     let o = press_and_stroke(1e4, 1e-3, 1e-4, 1.0, sensor, false).unwrap();
-    eprintln!("noisy sensor: force RMS {:.4} %, path {:.4} mm", 100.0 * o.force_rms, 1e3 * o.path_error);
-    assert!(o.force_rms < 0.02 && o.path_error < 1e-3, "{} / {} m", o.force_rms, o.path_error);
+    eprintln!(
+        "noisy sensor: force RMS {:.4} %, path {:.4} mm",
+        100.0 * o.force_rms,
+        1e3 * o.path_error
+    );
+    assert!(
+        o.force_rms < 0.02 && o.path_error < 1e-3,
+        "{} / {} m",
+        o.force_rms,
+        o.path_error
+    );
 }
 
 /// Whether the force loop holds F_d (within 2 % over the last 0.1 s of a 0.4 s press) at
@@ -184,10 +233,14 @@ fn hybrid_tolerates_sensor_noise_and_filter_delay() {
 fn force_loop_holds(ke: f64, control_dt: f64, kpf: f64) -> bool {
     let s = setup();
     let plant_dt = control_dt / (control_dt * (ke / s.mass).sqrt() / 0.05).ceil().max(10.0);
-    let surface = Pose::from_parts(Translation3::from(s.start.translation.vector), nalgebra::Rotation3::identity());
+    let surface = Pose::from_parts(
+        Translation3::from(s.start.translation.vector),
+        nalgebra::Rotation3::identity(),
+    );
     let task = TaskConstraints::new(&[0, 1, 3, 4, 5], &[2]).unwrap();
     let gains = HybridGains::for_environment(30.0, ke, s.mass, kpf, 0.0).unwrap();
-    let mut law = HybridPositionForce::new(s.plant.clone(), ConstraintFrame::Fixed(surface), task, gains).unwrap();
+    let mut law =
+        HybridPositionForce::new(s.plant.clone(), ConstraintFrame::Fixed(surface), task, gains).unwrap();
     let options = SimOptions {
         tf: 0.4,
         dt: plant_dt,
@@ -203,7 +256,14 @@ fn force_loop_holds(ke: f64, control_dt: f64, kpf: f64) -> bool {
         log_every: 10,
         ..SimOptions::default()
     };
-    let path = CartesianPath::line(&s.start, &s.start, 1.0, TimeScaling::Quintic, Orientation::AxisAngle).unwrap();
+    let path = CartesianPath::line(
+        &s.start,
+        &s.start,
+        1.0,
+        TimeScaling::Quintic,
+        Orientation::AxisAngle,
+    )
+    .unwrap();
     match simulate(&s.plant, &mut law, &ReferenceSource::Cartesian(path), &options) {
         Err(_) => false,
         Ok(log) => (0..log.len())
@@ -218,7 +278,11 @@ fn stiffness_limit(control_dt: f64, kpf: f64) -> f64 {
     assert!(force_loop_holds(lo, control_dt, kpf) && !force_loop_holds(hi, control_dt, kpf));
     while hi / lo > 1.05 {
         let mid = (lo * hi).sqrt();
-        if force_loop_holds(mid, control_dt, kpf) { lo = mid } else { hi = mid }
+        if force_loop_holds(mid, control_dt, kpf) {
+            lo = mid
+        } else {
+            hi = mid
+        }
     }
     lo
 }
@@ -238,6 +302,9 @@ fn stiff_environment_limit_scales_with_the_control_rate() {
         products.push(wn_t);
     }
     for p in &products {
-        assert!((p / products[0] - 1.0).abs() < 0.06, "ωn T at the limit: {products:?}");
+        assert!(
+            (p / products[0] - 1.0).abs() < 0.06,
+            "ωn T at the limit: {products:?}"
+        );
     }
 }

@@ -4,6 +4,7 @@
 //! given M_d and a noisy filtered sensor, and through an admittance around an inner position
 //! loop; in free space the tool tracks its reference.
 
+use jointspace::Data;
 use jointspace::Model;
 use jointspace::control::*;
 use jointspace::drives::WrenchSensor;
@@ -12,7 +13,6 @@ use jointspace::model::zoo;
 use jointspace::sim::{Disturbance, DisturbanceKind, ReferenceSource, SimLog, SimOptions, simulate};
 use jointspace::spatial::{Pose, rotation_log, transl};
 use jointspace::trajectory::{CartesianPath, Orientation, TimeScaling};
-use jointspace::Data;
 use nalgebra::{DVector, Matrix3, Rotation3, Vector3, Vector6};
 
 /// The environment's wrench on the tool, N and N·m, world axes.
@@ -52,7 +52,9 @@ fn mean_displacement(log: &SimLog, desired: &Pose, from: f64) -> Vector6<f64> {
     let mut sum = Vector6::zeros();
     for &k in &rows {
         let h = log.row(&log.pose, k);
-        let r = Rotation3::from_matrix_unchecked(Matrix3::new(h[0], h[1], h[2], h[4], h[5], h[6], h[8], h[9], h[10]));
+        let r = Rotation3::from_matrix_unchecked(Matrix3::new(
+            h[0], h[1], h[2], h[4], h[5], h[6], h[8], h[9], h[10],
+        ));
         let dp = Vector3::new(h[3], h[7], h[11]) - desired.translation.vector;
         let dr = rotation_log(&(r * desired.rotation.inverse()));
         sum += Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z);
@@ -62,7 +64,13 @@ fn mean_displacement(log: &SimLog, desired: &Pose, from: f64) -> Vector6<f64> {
 
 /// Runs `law` on `arm` held at `q0` under the constant `load()` and checks that the
 /// displacement at rest is K_d⁻¹ F_ext within 1 % per component.
-fn check_hookes_law(arm: &Model, law: &mut dyn Controller, q0: &[f64], sensor: Option<WrenchSensor>, control_dt: Option<f64>) {
+fn check_hookes_law(
+    arm: &Model,
+    law: &mut dyn Controller,
+    q0: &[f64],
+    sensor: Option<WrenchSensor>,
+    control_dt: Option<f64>,
+) {
     let options = SimOptions {
         tf: 3.0,
         dt: 1e-3,
@@ -75,10 +83,21 @@ fn check_hookes_law(arm: &Model, law: &mut dyn Controller, q0: &[f64], sensor: O
         wrench_sensor: sensor,
         ..SimOptions::default()
     };
-    let log = simulate(arm, law, &ReferenceSource::Setpoint(DVector::from_column_slice(q0)), &options).unwrap();
+    let log = simulate(
+        arm,
+        law,
+        &ReferenceSource::Setpoint(DVector::from_column_slice(q0)),
+        &options,
+    )
+    .unwrap();
     let shift = mean_displacement(&log, &tool_pose(arm, q0), 1.5);
     let expected = load().component_div(&stiffness()); // K_d⁻¹ F_ext
-    eprintln!("{}: displacement {:?}, K_d⁻¹F {:?}", law.name(), shift.as_slice(), expected.as_slice());
+    eprintln!(
+        "{}: displacement {:?}, K_d⁻¹F {:?}",
+        law.name(),
+        shift.as_slice(),
+        expected.as_slice()
+    );
     for k in 0..6 {
         assert!(
             (shift[k] - expected[k]).abs() < 0.01 * expected[k].abs(),
@@ -146,11 +165,22 @@ fn impedance_tracks_its_reference_in_free_space() {
         q0: Some(DVector::from_column_slice(&q0)),
         ..SimOptions::default()
     };
-    let log = simulate(&panda, &mut law, &ReferenceSource::Cartesian(path.clone()), &options).unwrap();
+    let log = simulate(
+        &panda,
+        &mut law,
+        &ReferenceSource::Cartesian(path.clone()),
+        &options,
+    )
+    .unwrap();
     let worst = (0..log.len())
         .map(|k| {
             let h = log.row(&log.pose, k);
-            let p_d = path.evaluate(log.t[k].min(path.end())).unwrap().pose.translation.vector;
+            let p_d = path
+                .evaluate(log.t[k].min(path.end()))
+                .unwrap()
+                .pose
+                .translation
+                .vector;
             (Vector3::new(h[3], h[7], h[11]) - p_d).norm()
         })
         .fold(0.0, f64::max);

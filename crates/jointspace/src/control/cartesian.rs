@@ -20,8 +20,8 @@ use super::joint::{check_io, check_same_arm};
 use super::{Controller, JointGains, Reference, Sensed};
 use crate::data::Data;
 use crate::dynamics::cartesian::{
-    TASK_ROW_NAMES, check_mask, invert_masked, masked_gram, project, rank_bound, row_names,
-    singular_range, task_terms, zero_outside,
+    TASK_ROW_NAMES, check_mask, invert_masked, masked_gram, project, rank_bound, row_names, singular_range,
+    task_terms, zero_outside,
 };
 use crate::dynamics::{DynamicsOptions, DynamicsWorkspace, gravity};
 use crate::error::{Error, Result, check_finite};
@@ -344,7 +344,12 @@ pub(crate) fn add_null_damping(
 /// τ += (I − Jᵀ J̄ᵀ) v = v − Jᵀ Λ J M̂⁻¹ v: the joint torque `v` (length n) projected on the
 /// null space of the task (J̄ = M̂⁻¹ Jᵀ Λ, Khatib 1987), so that it produces no task
 /// acceleration; J and Y = M̂⁻¹ Jᵀ left in `ws` by `task_terms`, Λ = `lambda`.
-pub(crate) fn add_null_space_torque(ws: &DynamicsWorkspace, lambda: &Matrix6<f64>, v: &DVector<f64>, tau: &mut [f64]) {
+pub(crate) fn add_null_space_torque(
+    ws: &DynamicsWorkspace,
+    lambda: &Matrix6<f64>,
+    v: &DVector<f64>,
+    tau: &mut [f64],
+) {
     let task = lambda * project(&ws.m_inv_jt, v); // Λ J M̂⁻¹ v
     for (i, t) in tau.iter_mut().enumerate() {
         let jt_task: f64 = (0..6).map(|r| ws.jacobian[(r, i)] * task[r]).sum();

@@ -128,7 +128,11 @@ impl MassSpringForce {
         match self.law {
             ForceLaw::Model => {
                 let unknown = f_dist - self.known_disturbance;
-                if unknown == 0.0 { 0.0 } else { unknown / self.alpha() }
+                if unknown == 0.0 {
+                    0.0
+                } else {
+                    unknown / self.alpha()
+                }
             }
             ForceLaw::Feedforward | ForceLaw::Practical => f_dist / (1.0 + self.alpha()),
         }

@@ -4,8 +4,8 @@
 use nalgebra::{DVector, Matrix3, Matrix6, Vector6};
 
 use super::cartesian::{
-    add_null_damping, add_null_space_torque, check_cartesian_reference, damped_inverse, j_times, jt_times, pose_error,
-    ratio_of,
+    add_null_damping, add_null_space_torque, check_cartesian_reference, damped_inverse, j_times, jt_times,
+    pose_error, ratio_of,
 };
 use super::constraints::{ConstraintFrame, DIRECTION_NAMES, TaskConstraints};
 use super::force::{nonnegative, positive};
@@ -315,10 +315,7 @@ impl Controller for HybridPositionForce {
     }
 
     fn report(&self) -> Option<String> {
-        self.report.sentence(
-            "hybrid-position-force",
-            "the Jacobian",
-            Some(self.gains.damping),
-        )
+        self.report
+            .sentence("hybrid-position-force", "the Jacobian", Some(self.gains.damping))
     }
 }

@@ -9,7 +9,9 @@
 
 use nalgebra::{DVector, Rotation3, Translation3, Vector3, Vector6};
 
-use super::cartesian::{add_null_space_torque, check_cartesian_reference, damped_inverse, j_times, jt_times, pose_error, ratio_of};
+use super::cartesian::{
+    add_null_space_torque, check_cartesian_reference, damped_inverse, j_times, jt_times, pose_error, ratio_of,
+};
 use super::joint::{check_io, check_same_arm};
 use super::{CartesianComputedTorque, CartesianGains, Controller, Reference, Sensed, SingularityReport};
 use crate::dynamics::cartesian::{ALL_ROWS, TASK_ROW_NAMES, task_terms};
@@ -199,9 +201,9 @@ impl Controller for Impedance {
             // v = h + K_n (q_d − q) − D_n q̇ (h = V + G + F̂ of the null space, which Jᵀ(μ + p)
             // leaves out); τ += (I − Jᵀ J̄ᵀ) v
             for i in 0..n {
-                self.posture[i] = self.ws.velocity[i] + self.ws.gravity[i]
-                    + self.kn * (reference.q[i] - q[i])
-                    - self.dn * qd[i];
+                self.posture[i] =
+                    self.ws.velocity[i] + self.ws.gravity[i] + self.kn * (reference.q[i] - q[i])
+                        - self.dn * qd[i];
             }
             add_null_space_torque(&self.ws, &lambda, &self.posture, tau);
         }
@@ -338,7 +340,8 @@ impl Controller for Admittance {
         c.wrench = reference.wrench;
         c.wrench_rate = reference.wrench_rate;
         let joints = Sensed::joints(sensed.q, sensed.qd);
-        self.inner.torque(t, &joints, &self.compliant, &[], tau, &mut [])?;
+        self.inner
+            .torque(t, &joints, &self.compliant, &[], tau, &mut [])?;
         jt_times(self.inner.jacobian(), &f_s, &mut self.contact); // Jᵀ F_s: the contact's load
         for (tau, c) in tau.iter_mut().zip(&self.contact) {
             *tau += c;
