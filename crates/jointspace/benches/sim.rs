@@ -103,6 +103,7 @@ fn bench(c: &mut Criterion) {
     let mut data = Data::new(&plant);
     forward_kinematics(&plant, &mut data, &q0).unwrap();
     let start = data.tool_pose;
+    let p = start.translation.vector; // {C}: world axes on the plane, z its normal
     let stroke = CartesianPath::line(
         &start,
         &(transl(0.0, 0.05, 0.0) * start),
@@ -113,11 +114,18 @@ fn bench(c: &mut Criterion) {
     .unwrap();
     let task = TaskConstraints::new(&[0, 1, 3, 4, 5], &[2]).unwrap();
     let gains = HybridGains::for_environment(30.0, 1e4, 3.0, 1.0, 0.0).unwrap();
-    let mut hybrid = HybridPositionForce::new(plant.clone(), ConstraintFrame::Tool, task, gains).unwrap();
+    let mut hybrid = HybridPositionForce::new(
+        plant.clone(),
+        ConstraintFrame::Fixed(transl(p.x, p.y, p.z)),
+        task,
+        gains,
+    )
+    .unwrap();
     let contact = SimOptions {
         surfaces: vec![Plane::new(start.translation.vector, Vector3::z(), 1e4, 0.0).unwrap()],
         wrench_sensor: Some(WrenchSensor::new(Vector6::repeat(0.05), Some(200.0)).unwrap()),
         wrench_reference: WrenchProfile::constant(Vector6::new(0.0, 0.0, -10.0, 0.0, 0.0, 0.0)),
+        q0: Some(nalgebra::DVector::from_column_slice(&q0)),
         ..options.clone()
     };
     let stroke = ReferenceSource::Cartesian(stroke);
