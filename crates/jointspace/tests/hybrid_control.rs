@@ -24,6 +24,9 @@ const PRESS: f64 = 10.0;
 const STROKE: f64 = 0.1;
 const HOLD: f64 = 0.3;
 const STROKE_TIME: f64 = 1.5;
+/// The circle's radius, m, and its number of via poses.
+const RADIUS: f64 = 0.04;
+const CIRCLE_VIAS: usize = 16;
 /// The run, s; the force step (when asked) at STEP_AT.
 const RUN: f64 = 2.4;
 const STEP_AT: f64 = 1.0;
@@ -71,82 +74,119 @@ struct Outcome {
     log: SimLog,
 }
 
-/// The Panda at its ready pose, tool pointing down, pressing a plane of stiffness `ke` through
-/// its tool point while stroking `STROKE` along world y, hybrid-controlled every `control_dt`
-/// with force gain `kpf` (the force loop critically damped for `ke`), F_d ramped to `PRESS`
-/// over 0.1 s, and to 2·PRESS at STEP_AT if `step`.
-fn press_and_stroke(
+/// One press: the Panda at its ready pose, tool pointing down, pressing a plane of stiffness
+/// `ke` (Coulomb coefficient `friction`) through its tool point while it follows `path` along
+/// the plane, hybrid-controlled every `control_dt` (plant step `dt`) with force gain `kpf` (the
+/// force loop critically damped for `ke`), F_d ramped to `PRESS` over 0.1 s, and to 2·PRESS
+/// at STEP_AT if `step`.
+struct Press {
     ke: f64,
+    kpf: f64,
     control_dt: f64,
     dt: f64,
-    kpf: f64,
     sensor: WrenchSensor,
     step: bool,
-) -> Result<Outcome> {
-    let s = setup();
-    let surface = Pose::from_parts(
-        Translation3::from(s.start.translation.vector),
-        nalgebra::Rotation3::identity(),
-    );
-    let task = TaskConstraints::new(&[0, 1, 3, 4, 5], &[2])?;
-    let gains = HybridGains::for_environment(30.0, ke, s.mass, kpf, 0.0)?;
-    let mut law = HybridPositionForce::new(s.plant.clone(), ConstraintFrame::Fixed(surface), task, gains)?;
-    let goal = Pose::from_parts(
-        Translation3::from(s.start.translation.vector + Vector3::new(0.0, STROKE, 0.0)),
-        s.start.rotation,
-    );
-    // rest while the force builds, stroke, rest (LSPB via poses, Craig §7.5)
-    let path = CartesianPath::via(
-        &[s.start, s.start, goal, goal],
-        &[0.0, HOLD, HOLD + STROKE_TIME, RUN],
-        2.0,
-        2.0,
-    )?;
-    let down = |f: f64| Vector6::new(0.0, 0.0, -f, 0.0, 0.0, 0.0);
-    let (times, values) = if step {
-        (
-            vec![0.0, 0.1, STEP_AT, STEP_AT + control_dt],
-            vec![down(0.0), down(PRESS), down(PRESS), down(2.0 * PRESS)],
-        )
-    } else {
-        (vec![0.0, 0.1], vec![down(0.0), down(PRESS)])
-    };
-    let options = SimOptions {
-        tf: RUN,
-        dt,
-        control_dt: Some(control_dt),
-        q0: Some(s.q0.clone()),
-        surfaces: vec![Plane::new(s.start.translation.vector, Vector3::z(), ke, 0.0)?],
-        wrench_sensor: Some(sensor),
-        wrench_reference: WrenchProfile::piecewise_linear(times, values)?,
-        ..SimOptions::default()
-    };
-    let log = simulate(
-        &s.plant,
-        &mut law,
-        &ReferenceSource::Cartesian(path.clone()),
-        &options,
-    )?;
-    let (mut sum, mut count, mut path_error) = (0.0, 0, 0.0f64);
-    for k in 0..log.len() {
-        let t = log.t[k];
-        if t < HOLD || (step && (STEP_AT..STEP_AT + SETTLE).contains(&t)) {
-            continue;
+    friction: f64,
+    circle: bool,
+}
+
+impl Press {
+    /// 1 kHz control, plant step 0.1 ms, exact sensor, constant command, no friction, the
+    /// straight stroke.
+    fn new(ke: f64, kpf: f64) -> Press {
+        Press {
+            ke,
+            kpf,
+            control_dt: 1e-3,
+            dt: 1e-4,
+            sensor: exact(),
+            step: false,
+            friction: 0.0,
+            circle: false,
         }
-        let f_d = -log.row(&log.wrench_ref, k)[2];
-        let f_n = -log.row(&log.contact_force, k)[2];
-        sum += ((f_n - f_d) / f_d).powi(2);
-        count += 1;
-        let pose = log.row(&log.pose, k);
-        let p = Vector3::new(pose[3], pose[7], pose[11]);
-        let p_d = path.evaluate(t)?.pose.translation.vector;
-        path_error = path_error.max(((p - p_d).xy()).norm());
     }
-    Ok(Outcome {
-        force_rms: (sum / count as f64).sqrt(),
-        path_error,
-        log,
-    })
+
+    /// Rest while the force builds, `STROKE` along world y (or round a circle of radius
+    /// `RADIUS` through the start), rest: LSPB through via poses (Craig §7.5).
+    fn path(&self, start: &Pose) -> Result<CartesianPath> {
+        let at = |d: Vector3<f64>| {
+            Pose::from_parts(Translation3::from(start.translation.vector + d), start.rotation)
+        };
+        let (mut poses, mut times) = (vec![*start, *start], vec![0.0, HOLD]);
+        if self.circle {
+            for k in 1..=CIRCLE_VIAS {
+                let angle = std::f64::consts::TAU * k as f64 / CIRCLE_VIAS as f64;
+                poses.push(at(RADIUS * Vector3::new(angle.cos() - 1.0, angle.sin(), 0.0)));
+                times.push(HOLD + STROKE_TIME * k as f64 / CIRCLE_VIAS as f64);
+            }
+        } else {
+            poses.push(at(Vector3::new(0.0, STROKE, 0.0)));
+            times.push(HOLD + STROKE_TIME);
+        }
+        poses.push(*poses.last().unwrap());
+        times.push(RUN);
+        CartesianPath::via(&poses, &times, 2.0, 2.0)
+    }
+
+    fn run(&self) -> Result<Outcome> {
+        let s = setup();
+        let surface = Pose::from_parts(
+            Translation3::from(s.start.translation.vector),
+            nalgebra::Rotation3::identity(),
+        );
+        let task = TaskConstraints::new(&[0, 1, 3, 4, 5], &[2])?;
+        let gains = HybridGains::for_environment(30.0, self.ke, s.mass, self.kpf, 0.0)?;
+        let mut law =
+            HybridPositionForce::new(s.plant.clone(), ConstraintFrame::Fixed(surface), task, gains)?;
+        let path = self.path(&s.start)?;
+        let down = |f: f64| Vector6::new(0.0, 0.0, -f, 0.0, 0.0, 0.0);
+        let (times, values) = if self.step {
+            (
+                vec![0.0, 0.1, STEP_AT, STEP_AT + self.control_dt],
+                vec![down(0.0), down(PRESS), down(PRESS), down(2.0 * PRESS)],
+            )
+        } else {
+            (vec![0.0, 0.1], vec![down(0.0), down(PRESS)])
+        };
+        let plane = Plane::new(s.start.translation.vector, Vector3::z(), self.ke, 0.0)?
+            .with_friction(self.friction, 0.0)?;
+        let options = SimOptions {
+            tf: RUN,
+            dt: self.dt,
+            control_dt: Some(self.control_dt),
+            q0: Some(s.q0.clone()),
+            surfaces: vec![plane],
+            wrench_sensor: Some(self.sensor),
+            wrench_reference: WrenchProfile::piecewise_linear(times, values)?,
+            ..SimOptions::default()
+        };
+        let log = simulate(
+            &s.plant,
+            &mut law,
+            &ReferenceSource::Cartesian(path.clone()),
+            &options,
+        )?;
+        let (mut sum, mut count, mut path_error) = (0.0, 0, 0.0f64);
+        for k in 0..log.len() {
+            let t = log.t[k];
+            if t < HOLD || (self.step && (STEP_AT..STEP_AT + SETTLE).contains(&t)) {
+                continue;
+            }
+            let f_d = -log.row(&log.wrench_ref, k)[2];
+            let f_n = -log.row(&log.contact_force, k)[2];
+            sum += ((f_n - f_d) / f_d).powi(2);
+            count += 1;
+            let pose = log.row(&log.pose, k);
+            let p = Vector3::new(pose[3], pose[7], pose[11]);
+            let p_d = path.evaluate(t)?.pose.translation.vector;
+            path_error = path_error.max(((p - p_d).xy()).norm());
+        }
+        Ok(Outcome {
+            force_rms: (sum / count as f64).sqrt(),
+            path_error,
+            log,
+        })
+    }
 }
 
 fn exact() -> WrenchSensor {
@@ -170,8 +210,13 @@ fn tangential(log: &SimLog) -> Vec<[f64; 2]> {
 #[test]
 fn hybrid_holds_force_and_path_from_soft_to_stiff_at_1_khz() {
     for (ke, kpf) in [(1e3, 3.0), (1e4, 1.0), (1e5, 0.0), (1e6, 0.0)] {
-        let steady = press_and_stroke(ke, 1e-3, 1e-4, kpf, exact(), false).unwrap();
-        let stepped = press_and_stroke(ke, 1e-3, 1e-4, kpf, exact(), true).unwrap();
+        let steady = Press::new(ke, kpf).run().unwrap();
+        let stepped = Press {
+            step: true,
+            ..Press::new(ke, kpf)
+        }
+        .run()
+        .unwrap();
         let moved = tangential(&steady.log)
             .iter()
             .zip(tangential(&stepped.log))
@@ -214,7 +259,12 @@ fn hybrid_holds_force_and_path_from_soft_to_stiff_at_1_khz() {
 #[test]
 fn hybrid_tolerates_sensor_noise_and_filter_delay() {
     let sensor = WrenchSensor::new(Vector6::repeat(0.2), Some(200.0)).unwrap();
-    let o = press_and_stroke(1e4, 1e-3, 1e-4, 1.0, sensor, false).unwrap();
+    let o = Press {
+        sensor,
+        ..Press::new(1e4, 1.0)
+    }
+    .run()
+    .unwrap();
     eprintln!(
         "noisy sensor: force RMS {:.4} %, path {:.4} mm",
         100.0 * o.force_rms,
@@ -226,6 +276,40 @@ fn hybrid_tolerates_sensor_noise_and_filter_delay() {
         o.force_rms,
         o.path_error
     );
+}
+
+/// Round a circle on a plane with Coulomb friction μ = 0.3 (the surface drags the tool back
+/// with 3 N): the sensed wrench, friction included, is decoupled from the motion directions,
+/// so the force holds within 2 % RMS and the path within 1 mm. The path is a 16-pose LSPB
+/// polygon with blends; `CartesianPath::circle` can replace it once it lands.
+#[test]
+fn hybrid_traces_a_circle_on_a_rough_plane() {
+    let o = Press {
+        circle: true,
+        friction: 0.3,
+        ..Press::new(1e4, 1.0)
+    }
+    .run()
+    .unwrap();
+    eprintln!(
+        "circle with friction: force RMS {:.4} %, path {:.4} mm",
+        100.0 * o.force_rms,
+        1e3 * o.path_error
+    );
+    assert!(
+        o.force_rms < 0.02 && o.path_error < 1e-3,
+        "{} / {} m",
+        o.force_rms,
+        o.path_error
+    );
+    // the tool went round: it came within 5 mm of the far side of the circle
+    let far = o
+        .log
+        .pose
+        .chunks(16)
+        .map(|h| (h[3] - (o.log.pose[3] - 2.0 * RADIUS)).hypot(h[7] - o.log.pose[7]))
+        .fold(f64::INFINITY, f64::min);
+    assert!(far < 5e-3, "the tool stayed {far} m from the far side");
 }
 
 /// Whether the force loop holds F_d (within 2 % over the last 0.1 s of a 0.4 s press) at

@@ -110,13 +110,17 @@ impl HybridGains {
 ///   [`pose_error`], ė = twist_d − J q̇;
 /// - force servo on the constrained ones, with active damping a_f = −S' K_vf ẋ and
 ///   f_f = S' (F_d + K_pf (F_d − F_s) + K_if z), ż = S' (F_d − F_s) (z: 6 integrals, N·s);
-/// - the motion directions decoupled from the contact: with Λ⁻¹_c = Rᵀ J M⁻¹ Jᵀ R, the
-///   wrench f_f − F_s would accelerate them by S Λ⁻¹_c (f_f − F_s); a_c = −S Λ⁻¹_c (f_f − F_s)
-///   cancels that (and friction along the surface, part of F_s);
-/// - F = Mₓ R (a_p + a_f + a_c) + R f_f + Vₓ + Gₓ (world), τ = Jᵀ F, plus for n > 6 the
+/// - the contact decoupled from the motion directions: f_m = S F_s cancels the sensed wrench
+///   along them (friction along a surface), and with Λ⁻¹_c = Rᵀ J M⁻¹ Jᵀ R the force
+///   directions' residual S'(f_f − F_s) would still accelerate them by S Λ⁻¹_c S'(f_f − F_s),
+///   which a_c = −S Λ⁻¹_c S'(f_f − F_s) cancels;
+/// - F = Mₓ R (a_p + a_f + a_c) + R (f_f + f_m) + Vₓ + Gₓ (world), τ = Jᵀ F, plus for n > 6 the
 ///   null-space damping of [`super::CartesianComputedTorque`] and the null space's share
 ///   (I − Jᵀ J̄ᵀ) h of the bias h = V + G + F̂, which Jᵀ(Vₓ + Gₓ) leaves out (so the
 ///   self-motion does not sag under gravity).
+///
+/// The price of f_m is that sensor noise along the motion directions reaches the arm; a
+/// filtered sensor ([`crate::drives::WrenchSensor`]) keeps it small.
 ///
 /// The position directions then follow ë + K_v ė + K_p e = 0 whatever the force does, and
 /// each force direction obeys m ẍ + m K_vf ẋ + (1 + K_pf) k_e x = (1 + K_pf) F_d + K_if z
@@ -288,12 +292,21 @@ impl Controller for HybridPositionForce {
                 zdot[k] = fd[k] - fs[k]; // ż = F_d − F_s
             }
         }
-        // a_c = −S Λ⁻¹_c (f_f − F_s): the motion directions feel none of the contact
-        let coupling = rt * terms.inv_mx * r * (f_f - fs);
+        // f_m = S F_s cancels the sensed contact (friction) along the motion directions, and
+        // a_c = −S Λ⁻¹_c S' (f_f − F_s) its coupling into them from the force directions
+        let mut contact_error = Vector6::zeros();
+        for k in 0..6 {
+            if s[k] {
+                f_f[k] = fs[k]; // f_m
+            } else {
+                contact_error[k] = f_f[k] - fs[k];
+            }
+        }
+        let coupling = rt * terms.inv_mx * r * contact_error;
         for k in (0..6).filter(|&k| s[k]) {
             a[k] -= coupling[k];
         }
-        // F = Mₓ R a + R f_f + Vₓ + Gₓ, Vₓ + Gₓ = Mₓ (−J̇q̇ + J M⁻¹ (V + G))
+        // F = Mₓ R a + R (f_f + f_m) + Vₓ + Gₓ, Vₓ + Gₓ = Mₓ (−J̇q̇ + J M⁻¹ (V + G))
         let f = mx * (r * a - terms.jdot_qd + terms.velocity + terms.gravity) + r * f_f;
         jt_times(&self.ws.jacobian, &f, tau); // τ = Jᵀ F
         if n > 6 {

@@ -9,7 +9,7 @@
 //! | δθ = J⁻¹ δx into joint servos; τ = Jᵀ F; Mₓ, Vₓ, Gₓ decoupling | [`InverseJacobian`], [`TransposeJacobian`], [`CartesianComputedTorque`] | `cartesian.rs` |
 //! | f = m k_e⁻¹ [k_vf ė_f + k_pf e_f] + f_e (or + f_d); f = m [k_pf k_e⁻¹ e_f − k_vf ẋ] + f_d | [`MassSpringForce`], [`ForceLaw`] | `force.rs` |
 //! | constraint frame {C}, selection S / S' = I − S | [`ConstraintFrame`], [`TaskConstraints`] | `constraints.rs` |
-//! | F = Mₓ R (a_p + a_f) + R f_f + Vₓ + Gₓ (Raibert–Craig, Fig. 11.12) | [`HybridPositionForce`], [`HybridGains`] | `hybrid.rs` |
+//! | F = Mₓ R (a_p + a_f + a_c) + R (f_f + f_m) + Vₓ + Gₓ (Raibert–Craig, Fig. 11.12; a_c, f_m decouple the contact) | [`HybridPositionForce`], [`HybridGains`] | `hybrid.rs` |
 //! | M_d ë + B_d ė + K_d e = F_ext: F = Λ a + μ + p − F_ext; x_c = x_d ⊕ δ into an inner loop | [`Impedance`], [`Admittance`] | `impedance.rs` |
 //!
 //! A controller reads the sensed joint state, the [`Reference`] at time t and its own
