@@ -12,7 +12,9 @@ use jointspace::drives::WrenchSensor;
 use jointspace::dynamics::{DynamicsOptions, DynamicsWorkspace, cartesian_dynamics};
 use jointspace::kinematics::forward_kinematics;
 use jointspace::model::zoo;
-use jointspace::sim::{Plane, ReferenceSource, SimLog, SimOptions, WrenchProfile, simulate};
+use jointspace::sim::{
+    Disturbance, DisturbanceKind, Plane, ReferenceSource, SimLog, SimOptions, WrenchProfile, simulate,
+};
 use jointspace::spatial::Pose;
 use jointspace::trajectory::{CartesianPath, Orientation, TimeScaling};
 use jointspace::{Data, Result};
@@ -88,6 +90,10 @@ struct Press {
     step: bool,
     friction: f64,
     circle: bool,
+    /// K_if, 1/s.
+    kif: f64,
+    /// Joint torques the controller does not know of (a model error), N·m.
+    unmodelled: Option<DVector<f64>>,
 }
 
 impl Press {
@@ -103,6 +109,8 @@ impl Press {
             step: false,
             friction: 0.0,
             circle: false,
+            kif: 0.0,
+            unmodelled: None,
         }
     }
 
@@ -135,7 +143,7 @@ impl Press {
             nalgebra::Rotation3::identity(),
         );
         let task = TaskConstraints::new(&[0, 1, 3, 4, 5], &[2])?;
-        let gains = HybridGains::for_environment(30.0, self.ke, s.mass, self.kpf, 0.0)?;
+        let gains = HybridGains::for_environment(30.0, self.ke, s.mass, self.kpf, self.kif)?;
         let mut law =
             HybridPositionForce::new(s.plant.clone(), ConstraintFrame::Fixed(surface), task, gains)?;
         let path = self.path(&s.start)?;
@@ -158,6 +166,14 @@ impl Press {
             surfaces: vec![plane],
             wrench_sensor: Some(self.sensor),
             wrench_reference: WrenchProfile::piecewise_linear(times, values)?,
+            disturbances: self
+                .unmodelled
+                .iter()
+                .map(|value| Disturbance::JointTorque {
+                    value: value.clone(),
+                    kind: DisturbanceKind::Constant,
+                })
+                .collect(),
             ..SimOptions::default()
         };
         let log = simulate(
@@ -310,6 +326,38 @@ fn hybrid_traces_a_circle_on_a_rough_plane() {
         .map(|h| (h[3] - (o.log.pose[3] - 2.0 * RADIUS)).hypot(h[7] - o.log.pose[7]))
         .fold(f64::INFINITY, f64::min);
     assert!(far < 5e-3, "the tool stayed {far} m from the far side");
+}
+
+/// Unmodelled joint torques (a model error the wrench sensor does not see) leave a force error
+/// under the proportional force law; the force integral (K_if = 0.2 ωn (1 + K_pf), inside the
+/// Routh bound K_vf (1 + K_pf) = 2 ωn (1 + K_pf)) removes it.
+#[test]
+fn force_integral_removes_the_error_of_a_model_mismatch() {
+    let unmodelled = Some(DVector::from_column_slice(&[0.0, 3.0, 0.0, 2.0, 0.0, 1.0, 0.0]));
+    let (ke, kpf) = (1e4, 1.0);
+    let wn = ((1.0 + kpf) * ke / setup().mass).sqrt();
+    let error_at_end = |kif: f64| {
+        let o = Press {
+            kif,
+            unmodelled: unmodelled.clone(),
+            ..Press::new(ke, kpf)
+        }
+        .run()
+        .unwrap();
+        let last = o.log.len() - 1;
+        -o.log.row(&o.log.contact_force, last)[2] / PRESS - 1.0
+    };
+    let (proportional, integral) = (error_at_end(0.0), error_at_end(0.2 * wn * (1.0 + kpf)));
+    eprintln!(
+        "model mismatch: force error {:.3} % without the integral, {:.2e} % with it",
+        100.0 * proportional,
+        100.0 * integral
+    );
+    assert!(
+        proportional.abs() > 0.05,
+        "the mismatch should show without the integral: {proportional}"
+    );
+    assert!(integral.abs() < 1e-3, "the integral leaves {integral}");
 }
 
 /// Whether the force loop holds F_d (within 2 % over the last 0.1 s of a 0.4 s press) at
