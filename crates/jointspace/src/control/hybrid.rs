@@ -25,6 +25,11 @@ use crate::model::Model;
 /// integral), so ωn² = (1 + k_pf) k_e / m and k_vf = 2ζωn; the integral adds a pole near
 /// −k_if / (1 + k_pf) and is stable while k_if < k_vf (1 + k_pf) (Routh).
 ///
+/// **Stiff environments** (the course's caveat): sampled every T with this ζ = 1 design the
+/// loop holds while ωn T ≲ 0.92 (measured on the Panda, `tests/hybrid_control.rs`), i.e.
+/// k_e ≲ 0.85 m / ((1 + k_pf) T²): about 2.5e6 N/m for m ≈ 3 kg at 1 kHz with k_pf = 0,
+/// four times that at 2 kHz; a stiffer contact needs a faster loop or k_pf = 0.
+///
 /// ```
 /// use jointspace::control::HybridGains;
 /// let g = HybridGains::for_environment(20.0, 1e4, 4.0, 1.0, 5.0).unwrap();

@@ -226,7 +226,7 @@ impl Controller for Impedance {
 /// displacement δ (6: translation, rotation vector; world axes at the tool) through
 /// M_d δ̈ + B_d δ̇ + K_d δ = F_ext (F_ext = −F_s, the environment's wrench on the tool), the
 /// controller state z = [δ; δ̇] (12) with ż = [δ̇; M_d⁻¹ (F_ext − B_d δ̇ − K_d δ)]. The compliant
-/// reference x_c is x_d displaced by δ (p_c = p_d + δ_p, R_c = exp([δ_r]×) R_d, twist and
+/// reference x_c is x_d displaced by δ (p_c = p_d + δ_p, R_c = exp(δ_r×) R_d, twist and
 /// acceleration + δ̇, δ̈), tracked by a [`CartesianComputedTorque`] inner loop, to whose torque
 /// Jᵀ F_s is added so that the contact does not deflect the inner loop: at rest
 /// x − x_d = δ = K_d⁻¹ F_ext.
