@@ -9,8 +9,10 @@
 use jointspace::Model;
 use jointspace::control::*;
 use jointspace::drives::WrenchSensor;
-use jointspace::dynamics::{DynamicsOptions, DynamicsWorkspace, cartesian_dynamics};
-use jointspace::kinematics::forward_kinematics;
+use jointspace::dynamics::{
+    DynamicsOptions, DynamicsWorkspace, ForwardMethod, cartesian_dynamics, forward_dynamics,
+};
+use jointspace::kinematics::{ReferenceFrame, forward_kinematics, jacobian};
 use jointspace::model::zoo;
 use jointspace::sim::{
     Disturbance, DisturbanceKind, Plane, ReferenceSource, SimLog, SimOptions, WrenchProfile, simulate,
@@ -439,4 +441,70 @@ fn stiff_environment_limit_scales_with_the_control_rate() {
             "ωn T at the limit: {products:?}"
         );
     }
+}
+
+/// The decoupling identity of the law: on the exact plant, whatever wrench the tool exerts on
+/// the environment (and the sensor reads), the tool's acceleration along the
+/// position-controlled directions of {C} is the same; only the force direction feels it. Here
+/// {C} moves with the tool and the arm moves.
+#[test]
+fn motion_directions_do_not_feel_the_contact_wrench() {
+    let s = setup();
+    let q = s.q0.as_slice();
+    let qd = [0.2, -0.1, 0.3, 0.1, -0.2, 0.15, 0.1];
+    let task = TaskConstraints::new(&[0, 1, 3, 4, 5], &[2]).unwrap();
+    let gains = HybridGains::new(20.0, 1.0, 100.0, 5.0).unwrap();
+    let mut law = HybridPositionForce::new(s.plant.clone(), ConstraintFrame::Tool, task, gains).unwrap();
+    let mut reference = Reference::at_rest(q, s.start);
+    reference.wrench = Vector6::new(1.0, 2.0, -10.0, 0.1, 0.0, 0.2);
+    let rt = s.start.rotation.inverse();
+    let mut ws = DynamicsWorkspace::new(&s.plant);
+    let mut data = Data::new(&s.plant);
+    let mut j = nalgebra::Matrix6xX::zeros(7);
+    jointspace::kinematics::jacobian(
+        &s.plant,
+        &mut data,
+        q,
+        jointspace::kinematics::ReferenceFrame::Aligned,
+        &mut j,
+    )
+    .unwrap();
+    // tool acceleration in {C} (tool axes) minus the J̇q̇ both share: Rᵀ J q̈
+    let mut acceleration = |w: Vector6<f64>| {
+        let (mut tau, mut zdot) = ([0.0; 7], [0.0; 6]);
+        let sensed = Sensed {
+            q,
+            qd: &qd,
+            wrench: Some(w),
+        };
+        law.torque(0.0, &sensed, &reference, &[0.3; 6], &mut tau, &mut zdot)
+            .unwrap();
+        let (f, n) = (rt * w.fixed_rows::<3>(0), rt * w.fixed_rows::<3>(3));
+        let options = DynamicsOptions {
+            wrench: Some(Vector6::new(f.x, f.y, f.z, n.x, n.y, n.z)),
+            friction: true,
+            armature: true,
+            ..DynamicsOptions::default()
+        };
+        let qdd = forward_dynamics(&s.plant, &mut ws, q, &qd, &tau, ForwardMethod::Aba, &options)
+            .unwrap()
+            .clone();
+        let x = &j * qdd;
+        let (a, b) = (rt * x.fixed_rows::<3>(0), rt * x.fixed_rows::<3>(3));
+        Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
+    };
+    let free = acceleration(Vector6::zeros());
+    let pressed = acceleration(Vector6::new(3.0, -2.0, -12.0, 0.4, -0.3, 0.2));
+    for k in [0, 1, 3, 4, 5] {
+        assert!(
+            (free[k] - pressed[k]).abs() < 1e-9,
+            "direction {k}: {} vs {}",
+            free[k],
+            pressed[k]
+        );
+    }
+    assert!(
+        (free[2] - pressed[2]).abs() > 1e-3,
+        "the force direction must feel the contact"
+    );
 }
