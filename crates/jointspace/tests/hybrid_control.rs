@@ -461,14 +461,7 @@ fn motion_directions_do_not_feel_the_contact_wrench() {
     let mut ws = DynamicsWorkspace::new(&s.plant);
     let mut data = Data::new(&s.plant);
     let mut j = nalgebra::Matrix6xX::zeros(7);
-    jointspace::kinematics::jacobian(
-        &s.plant,
-        &mut data,
-        q,
-        jointspace::kinematics::ReferenceFrame::Aligned,
-        &mut j,
-    )
-    .unwrap();
+    jacobian(&s.plant, &mut data, q, ReferenceFrame::Aligned, &mut j).unwrap();
     // tool acceleration in {C} (tool axes) minus the J̇q̇ both share: Rᵀ J q̈
     let mut acceleration = |w: Vector6<f64>| {
         let (mut tau, mut zdot) = ([0.0; 7], [0.0; 6]);
