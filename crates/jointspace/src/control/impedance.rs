@@ -9,10 +9,12 @@
 
 use nalgebra::{DVector, Rotation3, Translation3, Vector3, Vector6};
 
-use super::cartesian::{check_cartesian_reference, damped_inverse, j_times, jt_times, pose_error, ratio_of};
+use super::cartesian::{
+    add_null_space_torque, check_cartesian_reference, damped_inverse, j_times, jt_times, pose_error, ratio_of,
+};
 use super::joint::{check_io, check_same_arm};
 use super::{CartesianComputedTorque, CartesianGains, Controller, Reference, Sensed, SingularityReport};
-use crate::dynamics::cartesian::{ALL_ROWS, TASK_ROW_NAMES, project, task_terms};
+use crate::dynamics::cartesian::{ALL_ROWS, TASK_ROW_NAMES, task_terms};
 use crate::dynamics::{DynamicsOptions, DynamicsWorkspace};
 use crate::error::{Error, Result, check_finite};
 use crate::model::Model;
@@ -71,8 +73,9 @@ fn sensed_wrench(law: &str, sensed: &Sensed<'_>) -> Result<Vector6<f64>> {
 /// gives M_d ë + B_d ė + K_d e = F_ext. By default M_d = Λ(q), the arm's own task inertia:
 /// F_ext then cancels, F = Λ ẍ_d − B_d ė − K_d e + μ + p, and no wrench sensor is needed
 /// ([`Impedance::with_inertia`] sets a diagonal M_d, which reads the sensor). On a redundant
-/// arm the posture term τ += (I − Jᵀ J̄ᵀ)(K_n (q_d − q) − D_n q̇), J̄ = M⁻¹ Jᵀ Λ (dynamically
-/// consistent), acts in the null space only.
+/// arm the posture term τ += (I − Jᵀ J̄ᵀ)(h + K_n (q_d − q) − D_n q̇), J̄ = M⁻¹ Jᵀ Λ
+/// (dynamically consistent; h = V + G + F̂, the part of the arm's bias Jᵀ(μ + p) misses), acts
+/// in the null space only.
 ///
 /// ```
 /// use jointspace::{control::*, model::zoo, Data, kinematics::forward_kinematics};
@@ -195,15 +198,14 @@ impl Controller for Impedance {
         };
         jt_times(&self.ws.jacobian, &f, tau); // τ = Jᵀ F
         if n > 6 {
-            // v = K_n (q_d − q) − D_n q̇; τ += v − Jᵀ Λ J M⁻¹ v = (I − Jᵀ J̄ᵀ) v
+            // v = h + K_n (q_d − q) − D_n q̇ (h = V + G + F̂ of the null space, which Jᵀ(μ + p)
+            // leaves out); τ += (I − Jᵀ J̄ᵀ) v
             for i in 0..n {
-                self.posture[i] = self.kn * (reference.q[i] - q[i]) - self.dn * qd[i];
+                self.posture[i] =
+                    self.ws.velocity[i] + self.ws.gravity[i] + self.kn * (reference.q[i] - q[i])
+                        - self.dn * qd[i];
             }
-            let task = lambda * project(&self.ws.m_inv_jt, &self.posture); // Λ J M⁻¹ v
-            for i in 0..n {
-                let jt_task: f64 = (0..6).map(|r| self.ws.jacobian[(r, i)] * task[r]).sum();
-                tau[i] += self.posture[i] - jt_task;
-            }
+            add_null_space_torque(&self.ws, &lambda, &self.posture, tau);
         }
         Ok(())
     }
@@ -224,7 +226,7 @@ impl Controller for Impedance {
 /// displacement δ (6: translation, rotation vector; world axes at the tool) through
 /// M_d δ̈ + B_d δ̇ + K_d δ = F_ext (F_ext = −F_s, the environment's wrench on the tool), the
 /// controller state z = [δ; δ̇] (12) with ż = [δ̇; M_d⁻¹ (F_ext − B_d δ̇ − K_d δ)]. The compliant
-/// reference x_c is x_d displaced by δ (p_c = p_d + δ_p, R_c = exp([δ_r]×) R_d, twist and
+/// reference x_c is x_d displaced by δ (p_c = p_d + δ_p, R_c = exp(δ_r×) R_d, twist and
 /// acceleration + δ̇, δ̈), tracked by a [`CartesianComputedTorque`] inner loop, to whose torque
 /// Jᵀ F_s is added so that the contact does not deflect the inner loop: at rest
 /// x − x_d = δ = K_d⁻¹ F_ext.

@@ -1,7 +1,7 @@
 //! A model as text: exact JSON for pickling (Python's `pickle`, Dask) and files.
 
-use super::builder::{check_pose_finite, validate_inertial, validate_joint};
 use super::Model;
+use super::builder::{check_pose_finite, validate_inertial, validate_joint};
 use crate::error::{Error, Result};
 
 impl Model {
@@ -41,12 +41,19 @@ impl Model {
         check_pose_finite("tool", &model.tool)?;
         for frame in &model.frames {
             if frame.joint.is_some_and(|j| j >= n) {
-                return Err(Error::invalid_model(format!("frame '{}' is fixed to a missing joint", frame.name)));
+                return Err(Error::invalid_model(format!(
+                    "frame '{}' is fixed to a missing joint",
+                    frame.name
+                )));
             }
             check_pose_finite(&format!("frame '{}'", frame.name), &frame.placement)?;
         }
         if let Some(c) = model.configurations.iter().find(|c| c.q.len() != n) {
-            return Err(Error::invalid_model(format!("configuration '{}' has {} values for {n} joints", c.name, c.q.len())));
+            return Err(Error::invalid_model(format!(
+                "configuration '{}' has {} values for {n} joints",
+                c.name,
+                c.q.len()
+            )));
         }
         model.tip_from_joint = model.joints[model.tip].link_frame * model.tool;
         Ok(model)
@@ -78,7 +85,9 @@ pub(crate) mod unbounded {
             Limit::Number(v) => Ok(v),
             Limit::Text(t) if t == "inf" => Ok(f64::INFINITY),
             Limit::Text(t) if t == "-inf" => Ok(f64::NEG_INFINITY),
-            Limit::Text(t) => Err(serde::de::Error::custom(format!("limit {t:?}: expected a number, \"inf\" or \"-inf\""))),
+            Limit::Text(t) => Err(serde::de::Error::custom(format!(
+                "limit {t:?}: expected a number, \"inf\" or \"-inf\""
+            ))),
         }
     }
 }
