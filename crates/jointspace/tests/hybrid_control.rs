@@ -28,9 +28,8 @@ const PRESS: f64 = 10.0;
 const STROKE: f64 = 0.1;
 const HOLD: f64 = 0.3;
 const STROKE_TIME: f64 = 1.5;
-/// The circle's radius, m, and its number of via poses.
+/// The circle's radius, m.
 const RADIUS: f64 = 0.04;
-const CIRCLE_VIAS: usize = 16;
 /// The run, s; the force step (when asked) at STEP_AT.
 const RUN: f64 = 2.4;
 const STEP_AT: f64 = 1.0;
@@ -116,25 +115,24 @@ impl Press {
         }
     }
 
-    /// Rest while the force builds, `STROKE` along world y (or round a circle of radius
-    /// `RADIUS` through the start), rest: LSPB through via poses (Craig §7.5).
+    /// Rest while the force builds, `STROKE` along world y, rest (LSPB through via poses, Craig
+    /// §7.5); or one lap in `RUN` of the circle of radius `RADIUS` through the start in the
+    /// tool's x-y plane (quintic in the angle), its centre −`RADIUS` along the tool's x.
     fn path(&self, start: &Pose) -> Result<CartesianPath> {
+        if self.circle {
+            let x = start.rotation * Vector3::x();
+            let center = Pose::from_parts(
+                Translation3::from(start.translation.vector - RADIUS * x),
+                start.rotation,
+            );
+            return CartesianPath::circle(&center, RADIUS, RUN, 1.0, TimeScaling::Quintic);
+        }
         let at = |d: Vector3<f64>| {
             Pose::from_parts(Translation3::from(start.translation.vector + d), start.rotation)
         };
-        let (mut poses, mut times) = (vec![*start, *start], vec![0.0, HOLD]);
-        if self.circle {
-            for k in 1..=CIRCLE_VIAS {
-                let angle = std::f64::consts::TAU * k as f64 / CIRCLE_VIAS as f64;
-                poses.push(at(RADIUS * Vector3::new(angle.cos() - 1.0, angle.sin(), 0.0)));
-                times.push(HOLD + STROKE_TIME * k as f64 / CIRCLE_VIAS as f64);
-            }
-        } else {
-            poses.push(at(Vector3::new(0.0, STROKE, 0.0)));
-            times.push(HOLD + STROKE_TIME);
-        }
-        poses.push(*poses.last().unwrap());
-        times.push(RUN);
+        let end = at(Vector3::new(0.0, STROKE, 0.0));
+        let poses = [*start, *start, end, end];
+        let times = [0.0, HOLD, HOLD + STROKE_TIME, RUN];
         CartesianPath::via(&poses, &times, 2.0, 2.0)
     }
 
@@ -298,8 +296,7 @@ fn hybrid_tolerates_sensor_noise_and_filter_delay() {
 
 /// Round a circle on a plane with Coulomb friction μ = 0.3 (the surface drags the tool back
 /// with 3 N): the sensed wrench, friction included, is decoupled from the motion directions,
-/// so the force holds within 2 % RMS and the path within 1 mm. The path is a 16-pose LSPB
-/// polygon with blends; `CartesianPath::circle` can replace it once it lands.
+/// so the force holds within 2 % RMS and the path within 1 mm (`CartesianPath::circle`).
 #[test]
 fn hybrid_traces_a_circle_on_a_rough_plane() {
     let o = Press {
@@ -320,12 +317,15 @@ fn hybrid_traces_a_circle_on_a_rough_plane() {
         o.force_rms,
         o.path_error
     );
-    // the tool went round: it came within 5 mm of the far side of the circle
+    // the tool went round: it came within 5 mm of the far side of the circle, 2 R back along
+    // the tool's x axis (row-major poses: x axis in entries 0, 4, 8, origin in 3, 7, 11)
+    let h0 = &o.log.pose[..16];
+    let far_side = Vector3::new(h0[3], h0[7], h0[11]) - 2.0 * RADIUS * Vector3::new(h0[0], h0[4], h0[8]);
     let far = o
         .log
         .pose
         .chunks(16)
-        .map(|h| (h[3] - (o.log.pose[3] - 2.0 * RADIUS)).hypot(h[7] - o.log.pose[7]))
+        .map(|h| (Vector3::new(h[3], h[7], h[11]) - far_side).norm())
         .fold(f64::INFINITY, f64::min);
     assert!(far < 5e-3, "the tool stayed {far} m from the far side");
 }
