@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import peer
 
 import jointspace as js
+from conftest import peer
 from jointspace import control, sim
 from jointspace.cli.demo_force import PRESS, wipe_window
 from jointspace.exceptions import JointspaceError

@@ -53,6 +53,7 @@ __all__ = [
     "invert",
     "is_rotation",
     "model_from_dh",
+    "model_from_json",
     "model_from_urdf",
     "nearest_rotation",
     "quat_conjugate",
@@ -83,7 +84,6 @@ __all__ = [
     "vee",
     "zoo_entries",
     "zoo_model",
-    "model_from_json",
 ]
 
 _F64: TypeAlias = NDArray[np.float64]
