@@ -38,11 +38,13 @@ GRID = {"l1": [0.5, 0.75, 1.0], "l2": [0.25, 0.5, 1.0]}
 
 @pytest.fixture(scope="module")
 def cluster():
-    with distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
-    ) as c:
-        with distributed.Client(c) as client:
-            yield c, client
+    with (
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        ) as c,
+        distributed.Client(c) as client,
+    ):
+        yield c, client
 
 
 def test_a_local_sweep_scores_the_2r_arms_as_the_course_does() -> None:
