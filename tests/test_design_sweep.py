@@ -9,6 +9,7 @@ import signal
 import sys
 import threading
 import time
+from pathlib import Path
 
 import cloudpickle
 import numpy as np
@@ -105,3 +106,29 @@ def test_bad_sweeps_say_what_is_wrong() -> None:
         design.sweep(two_link, GRID, ["reach"], rank_by="mean_manipulability")
     with pytest.raises(TypeError, match="sequence"):
         design.sweep(two_link, {"l1": 1.0, "l2": [1.0]}, ["reach"])
+
+
+def test_the_sweep_command_runs_a_scenario_here_and_on_the_cluster(cluster, tmp_path, capsys) -> None:
+    from jointspace.cli import main
+
+    scenario = Path(__file__).parent.parent / "examples" / "sweep_2r.toml"
+    assert main(["sweep", str(scenario), "--csv", str(tmp_path / "t.csv")]) == 0
+    here = capsys.readouterr().out
+    assert "best by mean_manipulability (largest): l1 = 1, l2 = 0.75" in here
+    assert (tmp_path / "t.csv").read_text().count("\n") == 10
+    c, _ = cluster
+    assert main(["sweep", str(scenario), "--scheduler", c.scheduler_address]) == 0
+    there = capsys.readouterr().out
+    assert there.splitlines()[1:] == here.splitlines()[1:-1]  # the same table and best design
+
+
+def test_a_bad_scenario_says_what_is_wrong(tmp_path, capsys) -> None:
+    from jointspace.cli import main
+
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[robot]\ndh = [{ a = "l1", alpha = 0, d = 0, theta = 0 }]\n[grid]\nl2 = [1.0]\n')
+    assert main(["sweep", str(bad)]) == 2
+    assert "l1" in capsys.readouterr().err
+    bad.write_text('[robot]\ndh = [{ a = 1, alpha = 0, d = 0, theta = 0 }]\n[sweep]\nmetrics = ["beauty"]\n')
+    assert main(["sweep", str(bad)]) == 2
+    assert "unknown metric" in capsys.readouterr().err

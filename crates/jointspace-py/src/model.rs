@@ -15,6 +15,9 @@ use pyo3::types::{PyDict, PySequence};
 use crate::convert::{IntoPy, f64_array, new_array, read_pose, slice_mut, write_pose};
 use crate::workspace::Workspace;
 
+/// What `__reduce__` returns: the function that rebuilds a model and its arguments.
+type Reduced<'py> = (Bound<'py, PyAny>, (String, Bound<'py, PyAny>));
+
 /// A robot model, the facts its solvers computed once, and the workspace its algorithms write
 /// into.
 ///
@@ -58,7 +61,7 @@ impl PyModel {
     }
 
     /// Pickles by value: `model_from_json(self.to_json(), type(self))`.
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String, Bound<'py, PyAny>))> {
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Reduced<'py>> {
         let py = slf.py();
         let rebuild = py.import("jointspace._core")?.getattr("model_from_json")?;
         Ok((rebuild, (slf.borrow().model.to_json(), slf.get_type().into_any())))
@@ -492,7 +495,7 @@ pub fn model_from_json<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let model = Bound::new(py, PyModel::wrap(Model::from_json(text).py()?))?.into_any();
     match cls {
-        Some(cls) if !cls.is(&model.get_type()) => cls.call1((model,)),
+        Some(cls) if !cls.is(model.get_type()) => cls.call1((model,)),
         _ => Ok(model),
     }
 }

@@ -108,11 +108,15 @@ def _chunks(items: list[Any], size: int) -> list[list[Any]]:
     return [items[k : k + size] for k in range(0, len(items), size)]
 
 
-def _client(scheduler: Any) -> Any:
-    """A ``distributed.Client`` for an address or an existing client."""
+def _gather_on(scheduler: Any, tasks: Callable[[Any], list[Any]]) -> list[Any]:
+    """``tasks(client)`` on a ``distributed.Client``: the one given, or one connected to the
+    scheduler address for this call only."""
     from distributed import Client
 
-    return scheduler if isinstance(scheduler, Client) else Client(scheduler)
+    if isinstance(scheduler, Client):
+        return tasks(scheduler)
+    with Client(scheduler) as client:
+        return tasks(client)
 
 
 def sweep(
@@ -162,17 +166,21 @@ def sweep(
     else:
         size = max(1, math.ceil(task_seconds / per_design))
         pieces = _chunks(rest, size)
-        client = _client(scheduler)
-        futures = client.map(
-            _evaluate,
-            [make_robot] * len(pieces),
-            pieces,
-            [functions] * len(pieces),
-            [samples] * len(pieces),
-            [seed] * len(pieces),
-            pure=False,
+        k = len(pieces)
+        parts = _gather_on(
+            scheduler,
+            lambda client: client.gather(
+                client.map(
+                    _evaluate,
+                    [make_robot] * k,
+                    pieces,
+                    [functions] * k,
+                    [samples] * k,
+                    [seed] * k,
+                    pure=False,
+                )
+            ),
         )
-        parts = client.gather(futures)
     rows = first + [row for part in parts for row in part]
     scores = {name: np.array([row[k] for row in rows]) for k, name in enumerate(names)}
     ranked = scores[rank_by] if maximize else -scores[rank_by]
