@@ -49,6 +49,12 @@ impl Controller for ComputedTorque {
         );
         Ok(())
     }
+    /// A joint-space law, as the library's own `ComputedTorque` says: the simulator then
+    /// skips the reference's tool pose and twist (FK and J̇q̇ at every control instant), which
+    /// this bench used to pay for (≈ 9.7 k of 60.5 k instructions a step, callgrind).
+    fn reads_tool_reference(&self) -> bool {
+        false
+    }
     fn boxed_clone(&self) -> Box<dyn Controller> {
         Box::new(ComputedTorque {
             model: self.model.clone(),
