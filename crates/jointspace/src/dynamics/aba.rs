@@ -278,7 +278,9 @@ impl Abi {
 /// - pᴬᵢ = vᵢ ×* Iᵢvᵢ with Iᵢvᵢ = [m v − h × ω; I_o ω + h × v] (10 parameters, not 6×6);
 /// - a prismatic joint's U = Iᴬ[ẑ; 0] skips the angular half.
 ///
-/// Gain (callgrind, Panda, default options): see the measured line below.
+/// Gain (callgrind instructions per [`forward_dynamics`] call, default options): Panda 9,959 →
+/// 9,119 (−8.4 %), Puma 560 8,534 → 7,820 (−8.4 %); a `simulate` step (computed torque, RK4)
+/// 52,651 → 49,291 (−6.4 %).
 #[allow(clippy::too_many_arguments)]
 fn aba(
     model: &Model,
