@@ -365,7 +365,8 @@ fn aba(
     for i in (0..n).rev() {
         let joint = &joints[i];
         let s = b.axis[i];
-        let ia = b.articulated[i];
+        let (before, rest) = b.articulated.split_at_mut(i);
+        let ia = &rest[0];
         let u_force = match joint.kind {
             JointKind::Revolute => ia.mul(&s), // Uᵢ = Iᴬᵢ Sᵢ
             JointKind::Prismatic => ia.mul_linear(&s.linear),
@@ -388,7 +389,7 @@ fn aba(
         if let Some(k) = joint.parent {
             let ia_reduced = ia.minus_outer(&(u_force * d_inv), &u_force); // Iᵃ = Iᴬ − U D⁻¹ Uᵀ
             let pa = pa_i + ia_reduced.mul(&b.bias_acceleration[i]) + u_force * (u * d_inv); // pᵃ = pᴬ + Iᵃc + U D⁻¹ u
-            b.articulated[k].add_assign(&ia_reduced);
+            before[k].add_assign(&ia_reduced);
             b.bias_force[k] += pa;
         }
     }
