@@ -341,7 +341,7 @@ fn aba(
         );
         b.bias_acceleration[i] = match joint.parent {
             Some(_) => v.cross(&v_joint), // cᵢ = vᵢ × Sᵢ q̇ᵢ
-            None => Motion::ZERO,          // S q̇ × S q̇ = 0
+            None => Motion::ZERO,         // S q̇ × S q̇ = 0
         };
         b.bias_force[i] = v.cross_force(&momentum); // pᴬᵢ = vᵢ ×* Iᵢ vᵢ
         // Iᴬᵢ = Iᵢ = [[m 1, −[h]×], [[h]×, I_o]]

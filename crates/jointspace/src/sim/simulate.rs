@@ -749,8 +749,14 @@ impl<'a> Loop<'a> {
             check_command(self.plant, t, &self.tau_cmd, &self.zdot)?;
         }
         self.apply_drives(t, qd, &x[2 * n + nz..3 * n + nz]);
-        for j in 0..n {
-            self.tau_total[j] = self.tau_applied[j] + self.joint_disturbance[j] + self.contact_tau[j];
+        for (((total, &applied), &disturbance), &contact) in self
+            .tau_total
+            .iter_mut()
+            .zip(&self.tau_applied)
+            .zip(&self.joint_disturbance)
+            .zip(&self.contact_tau)
+        {
+            *total = applied + disturbance + contact;
         }
         let wrench = match self.tool_wrench {
             Some(w) => Some(self.wrench_on_environment(q, &w)?),
@@ -771,10 +777,11 @@ impl<'a> Loop<'a> {
             ForwardMethod::Aba,
             &options,
         )?;
+        let qdd = qdd.as_slice();
         if let Some(j) = qdd.iter().position(|v| !v.is_finite()) {
             return Err(diverged(self.plant, t, "q̈", j, qdd[j]));
         }
-        self.qdd.copy_from_slice(qdd.as_slice());
+        self.qdd.copy_from_slice(qdd);
         dx[..n].copy_from_slice(qd);
         dx[n..2 * n].copy_from_slice(&self.qdd);
         if self.plan.control_every.is_none() {
