@@ -878,7 +878,7 @@ impl<'a> Loop<'a> {
     }
 
     /// Joint j's command clamped to its effort limit when `limit_torque` is on.
-    #[inline]
+    #[inline(always)]
     fn limited_command(&mut self, t: f64, j: usize) -> f64 {
         let tau = self.tau_cmd[j];
         if !self.options.limit_torque {
