@@ -276,11 +276,11 @@ impl Abi {
 ///   c = ʷRᵢ cᵢ + ʷpᵢ, ᶜI = R ᶜIᵢ Rᵀ (upper triangle), I_o = ᶜI + m (cᵀc 1 − c cᵀ), h = m c,
 ///   and Iᴬᵢ starts as [[m 1, −[h]×], [[h]×, I_o]] (Featherstone eq. 2.63, halves swapped);
 /// - pᴬᵢ = vᵢ ×* Iᵢvᵢ with Iᵢvᵢ = [m v − h × ω; I_o ω + h × v] (10 parameters, not 6×6);
-/// - a prismatic joint's U = Iᴬ[ẑ; 0] skips the angular half.
+/// - a prismatic joint's U = Iᴬ[ẑ; 0] skips the angular half; the root's c = S q̇ × S q̇ = 0;
+/// - Iᴬᵢ read in place in pass 2 (a copy of its entries cost ≈ 4 %).
 ///
 /// Gain (callgrind instructions per [`forward_dynamics`] call, default options): Panda 9,959 →
-/// 9,119 (−8.4 %), Puma 560 8,534 → 7,820 (−8.4 %); a `simulate` step (computed torque, RK4)
-/// 52,651 → 49,291 (−6.4 %).
+/// 8,729 (−12 %), Puma 560 8,534 → 7,481 (−12 %).
 #[allow(clippy::too_many_arguments)]
 fn aba(
     model: &Model,
