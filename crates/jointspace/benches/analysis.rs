@@ -17,11 +17,17 @@ fn bench(c: &mut Criterion) {
     let threads = rayon::current_num_threads();
     let pools = [(1, "1thread"), (threads, "all")].map(|(n, label)| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
-        (pool, format!("{label}{}", if n > 1 { format!("({n})") } else { String::new() }))
+        (
+            pool,
+            format!("{label}{}", if n > 1 { format!("({n})") } else { String::new() }),
+        )
     });
     let mut group = c.benchmark_group("workspace");
     group.throughput(Throughput::Elements(samples as u64));
-    for (name, model) in [("puma560", zoo::puma560().unwrap()), ("panda", zoo::panda().unwrap())] {
+    for (name, model) in [
+        ("puma560", zoo::puma560().unwrap()),
+        ("panda", zoo::panda().unwrap()),
+    ] {
         for (pool, label) in &pools {
             group.bench_function(format!("sample/{name}/{label}"), |b| {
                 b.iter(|| pool.install(|| reachable_workspace(&model, black_box(&options)).unwrap()))

@@ -37,7 +37,11 @@ fn reachable_2r(x: f64, y: f64, l1: f64, l2: f64, limits: [(f64, f64); 2]) -> bo
     }
     [c2.acos(), -c2.acos()].into_iter().any(|t2| {
         let t1 = y.atan2(x) - (l2 * t2.sin()).atan2(l1 + l2 * t2.cos());
-        let inside = |v: f64, (lo, hi): (f64, f64)| [v - 2.0 * PI, v, v + 2.0 * PI].iter().any(|w| *w >= lo && *w <= hi);
+        let inside = |v: f64, (lo, hi): (f64, f64)| {
+            [v - 2.0 * PI, v, v + 2.0 * PI]
+                .iter()
+                .any(|w| *w >= lo && *w <= hi)
+        };
         inside(t1, limits[0]) && inside(t2, limits[1])
     })
 }
@@ -65,7 +69,10 @@ fn limited_2r_area_against_inverse_kinematics() {
     let n = (2.0 * reach / h) as usize;
     let inside = (0..n * n)
         .filter(|&k| {
-            let (x, y) = (-reach + h * ((k % n) as f64 + 0.5), -reach + h * ((k / n) as f64 + 0.5));
+            let (x, y) = (
+                -reach + h * ((k % n) as f64 + 0.5),
+                -reach + h * ((k / n) as f64 + 0.5),
+            );
             reachable_2r(x, y, l1, l2, limits)
         })
         .count();
@@ -98,7 +105,10 @@ fn cartesian_box_volume() {
     let ws = run(&arm, 2_000_000, h, 3);
     let surface = 2.0 * (travel[0] * travel[1] + travel[1] * travel[2] + travel[0] * travel[2]);
     let volume = ws.reachable_volume();
-    assert!(volume >= exact * (1.0 - 1e-9) && volume <= exact + surface * h, "{volume} vs {exact}");
+    assert!(
+        volume >= exact * (1.0 - 1e-9) && volume <= exact + surface * h,
+        "{volume} vs {exact}"
+    );
 }
 
 /// The Puma 560 (within its limits) against a Monte Carlo estimate written here: its own
@@ -113,13 +123,20 @@ fn puma_volume_against_independent_monte_carlo() {
     let mut data = Data::new(&puma);
     let mut cells = HashSet::new();
     for _ in 0..samples {
-        let q: Vec<f64> = puma.joints().iter().map(|j| rng.uniform(j.limits.lower, j.limits.upper)).collect();
+        let q: Vec<f64> = puma
+            .joints()
+            .iter()
+            .map(|j| rng.uniform(j.limits.lower, j.limits.upper))
+            .collect();
         forward_kinematics(&puma, &mut data, &q).unwrap();
         let p = data.tool_pose.translation.vector / h;
         cells.insert((p.x.floor() as i64, p.y.floor() as i64, p.z.floor() as i64));
     }
     let independent = cells.len() as f64 * h.powi(3);
-    assert!((volume / independent - 1.0).abs() < 0.02, "{volume} vs {independent} m³");
+    assert!(
+        (volume / independent - 1.0).abs() < 0.02,
+        "{volume} vs {independent} m³"
+    );
 }
 
 /// The volume grows towards the annulus as samples accumulate, and the run's last point is the
@@ -147,7 +164,10 @@ fn standard_error_matches_seed_spread() {
     let mean = volumes.iter().sum::<f64>() / 12.0;
     let spread = (volumes.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 11.0).sqrt();
     let se = runs.iter().map(|w| w.volume_standard_error()).sum::<f64>() / 12.0;
-    assert!(spread > 0.0 && (0.6..1.6).contains(&(se / spread)), "SE {se}, spread {spread}");
+    assert!(
+        spread > 0.0 && (0.6..1.6).contains(&(se / spread)),
+        "SE {se}, spread {spread}"
+    );
 }
 
 /// One seed gives one result whatever the number of threads; another seed another.
@@ -187,7 +207,12 @@ fn bad_input_is_an_error() {
         samples: 0,
         ..Default::default()
     };
-    assert!(reachable_workspace(&puma, &zero).unwrap_err().to_string().contains("samples"));
+    assert!(
+        reachable_workspace(&puma, &zero)
+            .unwrap_err()
+            .to_string()
+            .contains("samples")
+    );
     for voxel in [0.0, -0.1, f64::NAN, f64::INFINITY] {
         let options = WorkspaceOptions {
             samples: 1000,
@@ -202,7 +227,10 @@ fn bad_input_is_an_error() {
         ..Default::default()
     };
     let message = reachable_workspace(&puma, &fine).unwrap_err().to_string();
-    assert!(message.contains("voxels, more than the 16777216 allowed") && message.contains("at least"), "{message}");
+    assert!(
+        message.contains("voxels, more than the 16777216 allowed") && message.contains("at least"),
+        "{message}"
+    );
     assert!(VoxelGrid::new(Vector3::zeros(), Matrix3::identity(), 0.1, [0, 1, 1], false).is_err());
     assert!(VoxelGrid::new(Vector3::zeros(), Matrix3::identity() * 2.0, 0.1, [1, 1, 1], false).is_err());
     let ws = run(&puma, 1000, 0.1, 0);

@@ -39,7 +39,9 @@ fn condition_2r(l1: f64, l2: f64, t2: f64) -> f64 {
 
 /// θ₂ at radius r (cosine law).
 fn elbow(l1: f64, l2: f64, r: f64) -> f64 {
-    ((r * r - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0).acos()
+    ((r * r - l1 * l1 - l2 * l2) / (2.0 * l1 * l2))
+        .clamp(-1.0, 1.0)
+        .acos()
 }
 
 /// Per sample: w = l₁ l₂ |sin θ₂| and κ from the closed form, at 2000 random configurations.
@@ -52,10 +54,17 @@ fn the_2r_arm_per_sample() {
     for _ in 0..2000 {
         let q = [rng.uniform(-3.1, 3.1), rng.uniform(-3.1, 3.1)];
         let d = sample_dexterity(&arm, &mut scratch, &q, MapRows::Position).unwrap();
-        assert!((d.manipulability - l1 * l2 * q[1].sin().abs()).abs() < 1e-7, "{q:?}");
+        assert!(
+            (d.manipulability - l1 * l2 * q[1].sin().abs()).abs() < 1e-7,
+            "{q:?}"
+        );
         if q[1].sin().abs() > 0.05 {
             let kappa = condition_2r(l1, l2, q[1]);
-            assert!((d.condition / kappa - 1.0).abs() < 1e-6, "{q:?}: {} vs {kappa}", d.condition);
+            assert!(
+                (d.condition / kappa - 1.0).abs() < 1e-6,
+                "{q:?}: {} vs {kappa}",
+                d.condition
+            );
         }
     }
 }
@@ -81,7 +90,10 @@ fn kernel_agrees_with_the_svd() {
                 let sigma_min = svd.singular_values[svd.singular_values.len() - 1];
                 assert!((fast.sigma_min - sigma_min).abs() < 1e-7 * sigma1, "n {n}");
                 let scale = sigma1.powi(svd.singular_values.len() as i32).max(1e-300);
-                assert!((fast.manipulability - svd.manipulability).abs() < 1e-7 * scale, "n {n}");
+                assert!(
+                    (fast.manipulability - svd.manipulability).abs() < 1e-7 * scale,
+                    "n {n}"
+                );
                 if svd.condition < 1e3 {
                     assert!((fast.condition / svd.condition - 1.0).abs() < 1e-5, "n {n}");
                 }
@@ -128,7 +140,10 @@ fn cartesian_arm_is_isotropic() {
     for rows in [MapRows::Position, MapRows::Full { length: 0.5 }] {
         let map = dexterity_map(&arm, &ws, rows).unwrap();
         assert!((map.global_conditioning_index() - 1.0).abs() < 1e-9);
-        assert_eq!(map.well_conditioned_fraction(0.999, Statistic::Mean).unwrap(), 1.0);
+        assert_eq!(
+            map.well_conditioned_fraction(0.999, Statistic::Mean).unwrap(),
+            1.0
+        );
         let sigma = if rows == MapRows::Position { 1.0 } else { 2.0 };
         let mean_sigma = map.volume_average(MapQuantity::SigmaMin, Statistic::Max);
         assert!((mean_sigma - sigma).abs() < 1e-9, "{rows:?}");
@@ -145,10 +160,18 @@ fn deterministic_and_sliced() {
     let serial: DexterityMap = one.install(|| dexterity_map(&arm, &ws, MapRows::Position).unwrap());
     assert_eq!(serial, dexterity_map(&arm, &ws, MapRows::Position).unwrap());
     assert_eq!(serial.counts(), ws.hits());
-    let slice = serial.slice(2, 0.0, MapQuantity::InverseCondition, Statistic::Mean).unwrap();
+    let slice = serial
+        .slice(2, 0.0, MapQuantity::InverseCondition, Statistic::Mean)
+        .unwrap();
     let centre = (slice.height / 2) * slice.width + slice.width / 2;
     assert!(slice.values[centre].is_nan());
-    assert!(slice.values.iter().filter(|v| !v.is_nan()).all(|v| (0.0..=1.0).contains(v)));
+    assert!(
+        slice
+            .values
+            .iter()
+            .filter(|v| !v.is_nan())
+            .all(|v| (0.0..=1.0).contains(v))
+    );
 }
 
 /// Bad input: a characteristic length that is not > 0, a workspace of another model, a
@@ -161,7 +184,9 @@ fn bad_input_is_an_error() {
         assert!(dexterity_map(&arm, &ws, MapRows::Full { length }).is_err());
     }
     let puma = zoo::puma560().unwrap();
-    let message = dexterity_map(&puma, &ws, MapRows::Position).unwrap_err().to_string();
+    let message = dexterity_map(&puma, &ws, MapRows::Position)
+        .unwrap_err()
+        .to_string();
     assert!(message.contains("another model"), "{message}");
     let map = dexterity_map(&arm, &ws, MapRows::Position).unwrap();
     for threshold in [-0.1, 1.5, f64::NAN] {

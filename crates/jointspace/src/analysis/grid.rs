@@ -233,7 +233,11 @@ impl VoxelGrid {
             return Err(Error::dimension("slice values", values.len(), self.len()));
         }
         if axis > 2 || (self.planar && axis != 2) {
-            let allowed = if self.planar { "2 (planar grid)" } else { "0, 1 or 2" };
+            let allowed = if self.planar {
+                "2 (planar grid)"
+            } else {
+                "0, 1 or 2"
+            };
             return Err(Error::invalid_argument("axis", format!("{axis}: give {allowed}")));
         }
         let start = |a: usize| self.axes.column(a).dot(&self.corner);

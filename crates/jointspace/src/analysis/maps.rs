@@ -85,7 +85,13 @@ pub fn sample_dexterity(
     q: &[f64],
     rows: MapRows,
 ) -> Result<SampleDexterity> {
-    jacobian(model, &mut scratch.data, q, ReferenceFrame::Aligned, &mut scratch.jacobian)?;
+    jacobian(
+        model,
+        &mut scratch.data,
+        q,
+        ReferenceFrame::Aligned,
+        &mut scratch.jacobian,
+    )?;
     let (j, t, axes) = (&scratch.jacobian, &mut scratch.task, &scratch.axes);
     let n = model.dof();
     let scale = match rows {
@@ -193,7 +199,11 @@ const WAVE: usize = 64 * CHUNK;
 /// ```
 pub fn dexterity_map(model: &Model, workspace: &Workspace, rows: MapRows) -> Result<DexterityMap> {
     if model.dof() != workspace.dof() {
-        return Err(Error::dimension("model joints (workspace made from another model)", model.dof(), workspace.dof()));
+        return Err(Error::dimension(
+            "model joints (workspace made from another model)",
+            model.dof(),
+            workspace.dof(),
+        ));
     }
     let grid = workspace.grid().clone();
     let sampler = Sampler::new(model, workspace.seed());
@@ -211,18 +221,24 @@ pub fn dexterity_map(model: &Model, workspace: &Workspace, rows: MapRows) -> Res
     for start in (0..samples).step_by(WAVE) {
         let count = WAVE.min(samples - start);
         let grid = &map.grid;
-        wave[..count].par_chunks_mut(CHUNK).enumerate().try_for_each_init(
-            || (DexterityScratch::new(model), vec![0.0; model.dof()]),
-            |(scratch, q), (c, records)| {
-                for (i, record) in records.iter_mut().enumerate() {
-                    sampler.configuration((start + c * CHUNK + i) as u64, q);
-                    let d = sample_dexterity(model, scratch, q, rows)?;
-                    let voxel = grid.index_of(&scratch.data.tool_pose.translation.vector);
-                    *record = (voxel.unwrap_or(usize::MAX), [d.manipulability, 1.0 / d.condition, d.sigma_min]);
-                }
-                Ok::<(), Error>(())
-            },
-        )?;
+        wave[..count]
+            .par_chunks_mut(CHUNK)
+            .enumerate()
+            .try_for_each_init(
+                || (DexterityScratch::new(model), vec![0.0; model.dof()]),
+                |(scratch, q), (c, records)| {
+                    for (i, record) in records.iter_mut().enumerate() {
+                        sampler.configuration((start + c * CHUNK + i) as u64, q);
+                        let d = sample_dexterity(model, scratch, q, rows)?;
+                        let voxel = grid.index_of(&scratch.data.tool_pose.translation.vector);
+                        *record = (
+                            voxel.unwrap_or(usize::MAX),
+                            [d.manipulability, 1.0 / d.condition, d.sigma_min],
+                        );
+                    }
+                    Ok::<(), Error>(())
+                },
+            )?;
         for &(k, values) in &wave[..count] {
             if k == usize::MAX {
                 continue;
@@ -253,7 +269,9 @@ impl DexterityMap {
     /// `quantity` summarised by `statistic` per voxel (length [`VoxelGrid::len`]), NaN in
     /// voxels no sample reached.
     pub fn values(&self, quantity: MapQuantity, statistic: Statistic) -> Vec<f64> {
-        (0..self.counts.len()).map(|k| self.value(k, quantity, statistic)).collect()
+        (0..self.counts.len())
+            .map(|k| self.value(k, quantity, statistic))
+            .collect()
     }
 
     fn value(&self, k: usize, quantity: MapQuantity, statistic: Statistic) -> f64 {
@@ -267,7 +285,13 @@ impl DexterityMap {
 
     /// The layer of [`DexterityMap::values`] across grid axis `axis` holding coordinate
     /// `value` (m), as [`VoxelGrid::slice`] lays it out.
-    pub fn slice(&self, axis: usize, value: f64, quantity: MapQuantity, statistic: Statistic) -> Result<Slice<f64>> {
+    pub fn slice(
+        &self,
+        axis: usize,
+        value: f64,
+        quantity: MapQuantity,
+        statistic: Statistic,
+    ) -> Result<Slice<f64>> {
         self.grid.slice(axis, value, &self.values(quantity, statistic))
     }
 
@@ -278,7 +302,9 @@ impl DexterityMap {
     pub fn volume_average(&self, quantity: MapQuantity, statistic: Statistic) -> f64 {
         let (sum, occupied) = (0..self.counts.len())
             .filter(|&k| self.counts[k] > 0)
-            .fold((0.0, 0usize), |(s, n), k| (s + self.value(k, quantity, statistic), n + 1));
+            .fold((0.0, 0usize), |(s, n), k| {
+                (s + self.value(k, quantity, statistic), n + 1)
+            });
         sum / occupied as f64
     }
 

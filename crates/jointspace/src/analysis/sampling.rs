@@ -36,8 +36,8 @@ impl Sampler {
         let n = self.lo.len() as u64;
         for (i, qi) in q.iter_mut().enumerate() {
             let k = s.wrapping_mul(n).wrapping_add(i as u64 + 1);
-            let u = (splitmix(self.seed.wrapping_add(k.wrapping_mul(GOLDEN))) >> 11) as f64
-                / (1u64 << 53) as f64;
+            let u =
+                (splitmix(self.seed.wrapping_add(k.wrapping_mul(GOLDEN))) >> 11) as f64 / (1u64 << 53) as f64;
             *qi = self.lo[i] + self.span[i] * u;
         }
     }
@@ -97,7 +97,9 @@ pub(crate) fn frame_for(model: &Model) -> BinFrame {
         }
     };
     let tol = 1e-9;
-    if revolute.iter().any(|z| z.cross(&normal).norm() > tol) || prismatic.iter().any(|z| z.dot(&normal).abs() > tol) {
+    if revolute.iter().any(|z| z.cross(&normal).norm() > tol)
+        || prismatic.iter().any(|z| z.dot(&normal).abs() > tol)
+    {
         return spatial;
     }
     let u = perpendicular(&normal);

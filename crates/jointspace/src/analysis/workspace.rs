@@ -109,7 +109,12 @@ pub fn reachable_workspace(model: &Model, options: &WorkspaceOptions) -> Result<
 }
 
 /// The grid covering [lo, hi] (bin-frame coordinates) padded by 5 % of its largest side.
-fn sized_grid(frame: &BinFrame, lo: Vector3<f64>, hi: Vector3<f64>, options: &WorkspaceOptions) -> Result<VoxelGrid> {
+fn sized_grid(
+    frame: &BinFrame,
+    lo: Vector3<f64>,
+    hi: Vector3<f64>,
+    options: &WorkspaceOptions,
+) -> Result<VoxelGrid> {
     let d = if frame.planar { 2 } else { 3 };
     let side = (0..d).map(|a| hi[a] - lo[a]).fold(0.0f64, f64::max).max(1e-6);
     let pad = Vector3::repeat(0.05 * side);
@@ -118,7 +123,9 @@ fn sized_grid(frame: &BinFrame, lo: Vector3<f64>, hi: Vector3<f64>, options: &Wo
         Some(v) => v,
         None => {
             let measure: f64 = (0..d).map(|a| hi[a] - lo[a]).product();
-            (measure / (options.samples as f64 / 32.0)).powf(1.0 / d as f64).min(1.1 * side / 8.0)
+            (measure / (options.samples as f64 / 32.0))
+                .powf(1.0 / d as f64)
+                .min(1.1 * side / 8.0)
         }
     };
     VoxelGrid::covering(frame.origin, frame.axes, lo, hi, voxel, frame.planar)
@@ -126,7 +133,13 @@ fn sized_grid(frame: &BinFrame, lo: Vector3<f64>, hi: Vector3<f64>, options: &Wo
 
 /// The tool position at sample `s`, with `q` and `data` as scratch.
 #[inline]
-pub(crate) fn tool_position(model: &Model, sampler: &Sampler, data: &mut Data, q: &mut [f64], s: u64) -> Vector3<f64> {
+pub(crate) fn tool_position(
+    model: &Model,
+    sampler: &Sampler,
+    data: &mut Data,
+    q: &mut [f64],
+    s: u64,
+) -> Vector3<f64> {
     sampler.configuration(s, q);
     forward_kinematics_unchecked(model, data, q);
     data.tool_pose.translation.vector
@@ -137,7 +150,9 @@ fn bounds(model: &Model, sampler: &Sampler, frame: &BinFrame, count: usize) -> (
     let (mut data, mut q) = (Data::new(model), vec![0.0; model.dof()]);
     let (mut lo, mut hi) = (Vector3::repeat(f64::INFINITY), Vector3::repeat(f64::NEG_INFINITY));
     for s in 0..count as u64 {
-        let p = frame.axes.tr_mul(&(tool_position(model, sampler, &mut data, &mut q, s) - frame.origin));
+        let p = frame
+            .axes
+            .tr_mul(&(tool_position(model, sampler, &mut data, &mut q, s) - frame.origin));
         lo = lo.inf(&p);
         hi = hi.sup(&p);
     }
@@ -270,7 +285,12 @@ impl Workspace {
     /// counts m log-spaced from min(100, samples) to `samples`: pairs (m, volume), from the
     /// first sample that hit each voxel (the same grid throughout).
     pub fn convergence(&self) -> Vec<(usize, f64)> {
-        let mut first: Vec<u64> = self.first_hit.iter().copied().filter(|&f| f != u64::MAX).collect();
+        let mut first: Vec<u64> = self
+            .first_hit
+            .iter()
+            .copied()
+            .filter(|&f| f != u64::MAX)
+            .collect();
         first.sort_unstable();
         let (start, end) = (self.samples.min(100) as f64, self.samples as f64);
         let mut out: Vec<(usize, f64)> = Vec::with_capacity(20);
