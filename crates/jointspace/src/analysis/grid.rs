@@ -207,6 +207,17 @@ impl VoxelGrid {
 /// are the coordinates (m) of the image's edges along those axes, measured as `axis · p` for
 /// a world point p (the world coordinates for a spatial grid), as matplotlib's `imshow`
 /// takes them with `origin="lower"`.
+///
+/// ```
+/// use jointspace::analysis::VoxelGrid;
+/// use nalgebra::{Matrix3, Vector3};
+/// let grid = VoxelGrid::new(Vector3::new(-1.0, 0.0, 0.0), Matrix3::identity(), 0.5, [4, 2, 3], false).unwrap();
+/// let values: Vec<usize> = (0..grid.len()).collect();
+/// let s = grid.slice(1, 0.7, &values).unwrap(); // the layer y ∈ [0.5, 1): image axes x, z
+/// assert_eq!((s.width, s.height, s.value), (4, 3, 0.75));
+/// assert_eq!(s.extent, [-1.0, 1.0, 0.0, 1.5]);
+/// assert_eq!(s.values[4 + 1], grid.index([1, 1, 1])); // row 1 (z), column 1 (x)
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Slice<T> {
     /// The grid axis the slice is across (0, 1 or 2).

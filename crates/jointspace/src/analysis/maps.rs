@@ -169,6 +169,17 @@ pub enum Statistic {
 }
 
 /// Dexterity per voxel over the samples of a [`Workspace`] (see [`dexterity_map`]).
+///
+/// ```
+/// use jointspace::{model::zoo, analysis::*};
+/// let arm = zoo::planar_2r(1.0, 0.5).unwrap();
+/// let options = WorkspaceOptions { samples: 100_000, voxel: Some(0.05), ..Default::default() };
+/// let map = dexterity_map(&arm, &reachable_workspace(&arm, &options).unwrap(), MapRows::Position).unwrap();
+/// let w = map.slice(2, 0.0, MapQuantity::Manipulability, Statistic::Max).unwrap();
+/// assert!(w.values.iter().filter(|v| !v.is_nan()).all(|&v| v <= 0.5 + 1e-9)); // l₁ l₂
+/// let good = map.well_conditioned_fraction(0.5, Statistic::Mean).unwrap();
+/// assert!(good > 0.0 && good < 1.0);
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct DexterityMap {
     grid: VoxelGrid,

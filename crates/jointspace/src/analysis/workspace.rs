@@ -42,6 +42,19 @@ impl Default for WorkspaceOptions {
 
 /// The sampled reachable workspace: per voxel, how many samples put the tool there and the
 /// first sample that did. Made by [`reachable_workspace`].
+///
+/// ```
+/// use jointspace::{model::zoo, analysis::{reachable_workspace, WorkspaceOptions}};
+/// let arm = zoo::planar_2r(1.0, 0.5).unwrap();
+/// let options = WorkspaceOptions { samples: 50_000, voxel: Some(0.05), ..Default::default() };
+/// let ws = reachable_workspace(&arm, &options).unwrap();
+/// assert!(ws.volume_standard_error() < 0.01 * ws.reachable_volume());
+/// assert_eq!(ws.convergence().last().unwrap().1, ws.reachable_volume());
+/// let layer = ws.slice(2, 0.0).unwrap(); // the arm's plane: hit counts per cell
+/// assert_eq!(layer.values.iter().filter(|&&c| c > 0).count(), ws.occupied_count());
+/// // the sampled boundary: the outer circle (r ≈ 1.5 m) and the inner one (r ≈ 0.5 m)
+/// assert!(ws.boundary().iter().all(|p| (p.norm() - 1.5).abs() < 0.1 || (p.norm() - 0.5).abs() < 0.1));
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Workspace {
     grid: VoxelGrid,
