@@ -199,6 +199,26 @@ fn slice_of_the_2r_annulus() {
     assert!(matches!(ws.slice(0, 0.0), Err(Error::InvalidArgument { .. })));
 }
 
+/// The default grid: the padded box holds about samples / 32 cells, every sample lands in it,
+/// and the 2R annulus comes within 3 % (1 M samples, cells of about 1.9 cm).
+#[test]
+fn default_grid_sized_from_the_arm() {
+    let arm = zoo::planar_2r(1.0, 0.5).unwrap();
+    let ws = reachable_workspace(&arm, &WorkspaceOptions::default()).unwrap();
+    let cells = ws.grid().len() as f64;
+    assert!((cells / (1e6 / 32.0) - 1.0).abs() < 0.05, "{cells} cells");
+    assert_eq!(ws.hits().iter().map(|&c| c as usize).sum::<usize>(), 1_000_000);
+    assert!((ws.reachable_volume() / (2.0 * PI) - 1.0).abs() < 0.03);
+    let puma = zoo::puma560().unwrap();
+    let options = WorkspaceOptions {
+        samples: 100_000,
+        ..Default::default()
+    };
+    let ws = reachable_workspace(&puma, &options).unwrap();
+    assert!(!ws.grid().is_planar() && ws.outside() == 0);
+    assert_eq!(ws.hits().iter().map(|&c| c as usize).sum::<usize>(), 100_000);
+}
+
 /// Bad input is an error with a message, never a panic.
 #[test]
 fn bad_input_is_an_error() {

@@ -96,15 +96,7 @@ pub fn reachable_workspace(model: &Model, options: &WorkspaceOptions) -> Result<
         ));
     }
     let sampler = Sampler::new(model, options.seed);
-    let make = |grid: VoxelGrid| Workspace {
-        hits: vec![0; grid.len()],
-        first_hit: vec![u64::MAX; grid.len()],
-        grid,
-        samples: options.samples,
-        seed: options.seed,
-        outside: 0,
-        dof: model.dof(),
-    };
+    let make = |grid: VoxelGrid| fresh(grid, options, model.dof());
     if let Some(grid) = &options.grid {
         let (workspace, _) = bin(model, &sampler, make(grid.clone()), None);
         return Ok(workspace);
@@ -119,6 +111,19 @@ pub fn reachable_workspace(model: &Model, options: &WorkspaceOptions) -> Result<
     }
     let grid = sized_grid(&frame, lo, hi, options)?;
     Ok(bin(model, &sampler, make(grid), Some(&frame)).0)
+}
+
+/// A workspace with no sample binned yet.
+fn fresh(grid: VoxelGrid, options: &WorkspaceOptions, dof: usize) -> Workspace {
+    Workspace {
+        hits: vec![0; grid.len()],
+        first_hit: vec![u64::MAX; grid.len()],
+        grid,
+        samples: options.samples,
+        seed: options.seed,
+        outside: 0,
+        dof,
+    }
 }
 
 /// The grid covering [lo, hi] (bin-frame coordinates) padded by 5 % of its largest side.
@@ -353,5 +358,40 @@ impl Workspace {
             .filter(|&k| self.hits[k] > 0)
             .map(|k| self.grid.center(k))
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::zoo;
+
+    /// On a grid too small for the arm the samples outside are counted and their bounding box
+    /// kept; the grid sized from that box covers every sample (the rerun of
+    /// [`reachable_workspace`]).
+    #[test]
+    fn positions_outside_a_small_grid_size_the_rerun() {
+        let arm = zoo::puma560().unwrap();
+        let options = WorkspaceOptions {
+            samples: 20_000,
+            voxel: Some(0.05),
+            ..Default::default()
+        };
+        let (frame, sampler) = (frame_for(&arm), Sampler::new(&arm, 0));
+        let corner = Vector3::repeat(0.2);
+        let small = VoxelGrid::covering(frame.origin, frame.axes, -corner, corner, 0.05, false).unwrap();
+        let (ws, (lo, hi)) = bin(&arm, &sampler, fresh(small, &options, 6), Some(&frame));
+        assert!(ws.outside > 0);
+        assert_eq!(
+            ws.outside + ws.hits.iter().map(|&c| c as u64).sum::<u64>(),
+            20_000
+        );
+        let grid = sized_grid(&frame, lo, hi, &options).unwrap();
+        assert_eq!(
+            bin(&arm, &sampler, fresh(grid, &options, 6), Some(&frame))
+                .0
+                .outside,
+            0
+        );
     }
 }
