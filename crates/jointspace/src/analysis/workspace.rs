@@ -113,11 +113,11 @@ pub fn reachable_workspace(model: &Model, options: &WorkspaceOptions) -> Result<
     Ok(bin(model, &sampler, make(grid), Some(&frame)).0)
 }
 
-/// A workspace with no sample binned yet.
+/// A workspace on `grid` for [`bin`] to fill (its counts are allocated there).
 fn fresh(grid: VoxelGrid, options: &WorkspaceOptions, dof: usize) -> Workspace {
     Workspace {
-        hits: vec![0; grid.len()],
-        first_hit: vec![u64::MAX; grid.len()],
+        hits: Vec::new(),
+        first_hit: Vec::new(),
         grid,
         samples: options.samples,
         seed: options.seed,
@@ -151,13 +151,7 @@ fn sized_grid(
 
 /// The tool position at sample `s`, with `q` and `data` as scratch.
 #[inline]
-pub(crate) fn tool_position(
-    model: &Model,
-    sampler: &Sampler,
-    data: &mut Data,
-    q: &mut [f64],
-    s: u64,
-) -> Vector3<f64> {
+fn tool_position(model: &Model, sampler: &Sampler, data: &mut Data, q: &mut [f64], s: u64) -> Vector3<f64> {
     sampler.configuration(s, q);
     forward_kinematics_unchecked(model, data, q);
     data.tool_pose.translation.vector
@@ -177,7 +171,7 @@ fn bounds(model: &Model, sampler: &Sampler, frame: &BinFrame, count: usize) -> (
     (lo, hi)
 }
 
-/// Bins every sample into `workspace` (fresh); returns it with the bounding box of all tool
+/// Bins every sample into `workspace` (from [`fresh`]); returns it with the bounding box of all tool
 /// positions in `frame`'s coordinates (empty when `frame` is `None`).
 fn bin(
     model: &Model,
