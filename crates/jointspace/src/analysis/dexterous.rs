@@ -11,10 +11,11 @@ use crate::ik::{IkOptions, IkSolver, IkWorkspace};
 use crate::model::Model;
 use crate::spatial::Pose;
 
-/// R³'s generalised golden ratio φ₃ (the real root of x³ = x + 1): the steps 1/φ₃, 1/φ₃²,
-/// 1/φ₃³ make the additive recurrence with the lowest known discrepancy in three dimensions
-/// (Roberts 2018).
-const PHI3: f64 = 1.324_717_957_244_746;
+/// The generalised golden ratio φ₃ of three dimensions (the real root > 1 of x⁴ = x + 1): the
+/// steps 1/φ₃, 1/φ₃², 1/φ₃³ make the additive recurrence with the lowest known discrepancy in
+/// three dimensions (Roberts 2018). (The root of x³ = x + 1 would give steps with
+/// 1/φ² + 1/φ³ = 1, a set on planes.)
+const PHI3: f64 = 1.220_744_084_605_759_5;
 
 /// `count` tool orientations spread near-uniformly over SO(3), deterministic for a `seed`.
 ///
