@@ -22,7 +22,10 @@ fn planar_length_sums() {
     // the same 2R from a standard table: aₙ moves to the tool, the total stays l₁ + l₂
     let std = DhTable::new(
         DhConvention::Standard,
-        vec![DhRow::revolute(0.7, 0.0, 0.0, 0.0), DhRow::revolute(0.4, 0.0, 0.0, 0.0)],
+        vec![
+            DhRow::revolute(0.7, 0.0, 0.0, 0.0),
+            DhRow::revolute(0.4, 0.0, 0.0, 0.0),
+        ],
     )
     .to_model("2r-std")
     .unwrap();
@@ -31,7 +34,10 @@ fn planar_length_sums() {
     // a negative length counts as material
     let neg = DhTable::new(
         DhConvention::Modified,
-        vec![DhRow::revolute(0.0, 0.0, 0.0, 0.0), DhRow::revolute(-0.7, 0.0, -0.2, 1.0)],
+        vec![
+            DhRow::revolute(0.0, 0.0, 0.0, 0.0),
+            DhRow::revolute(-0.7, 0.0, -0.2, 1.0),
+        ],
     )
     .to_model("neg")
     .unwrap();
@@ -47,7 +53,9 @@ fn cartesian_arm_length_sum_and_index() {
         DhRow::prismatic(0.0, -FRAC_PI_2, 0.0, -FRAC_PI_2).limits(0.0, l),
         DhRow::prismatic(0.0, -FRAC_PI_2, 0.0, 0.0).limits(0.0, l),
     ];
-    let ppp = DhTable::new(DhConvention::Modified, rows).to_model("ppp").unwrap();
+    let ppp = DhTable::new(DhConvention::Modified, rows)
+        .to_model("ppp")
+        .unwrap();
     let sum = length_sum(&ppp).unwrap();
     assert!((sum.table - 3.0 * l).abs() < 1e-15);
     assert!((structural_length_index(sum.total, l * l * l).unwrap() - 3.0).abs() < 1e-12);
@@ -141,7 +149,9 @@ fn isotropy_search_matches_a_scan() {
     let scan = (0..=20000)
         .map(|k| {
             let t2 = -PI + 2.0 * PI * k as f64 / 20000.0;
-            dexterity(&arm, &mut data, &[0.0, t2], axes, 1e-12).unwrap().isotropy
+            dexterity(&arm, &mut data, &[0.0, t2], axes, 1e-12)
+                .unwrap()
+                .isotropy
         })
         .fold(0.0, f64::max);
     let opts = IsotropyOptions {
@@ -150,7 +160,11 @@ fn isotropy_search_matches_a_scan() {
     };
     let best = isotropic_configuration(&arm, &opts).unwrap();
     assert!(scan < 0.99);
-    assert!((best.inverse_condition - scan).abs() < 1e-6, "{} vs {scan}", best.inverse_condition);
+    assert!(
+        (best.inverse_condition - scan).abs() < 1e-6,
+        "{} vs {scan}",
+        best.inverse_condition
+    );
     let bad = IsotropyOptions { length: 0.0, ..opts };
     assert!(isotropic_configuration(&arm, &bad).is_err());
 }

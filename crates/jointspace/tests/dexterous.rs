@@ -19,7 +19,12 @@ fn uniform_rotations_are_near_uniform() {
     let mut mean = nalgebra::Matrix3::zeros();
     for r in &set {
         mean += r.matrix() / n as f64;
-        assert!((r.matrix().transpose() * r.matrix() - nalgebra::Matrix3::identity()).abs().max() < 1e-12);
+        assert!(
+            (r.matrix().transpose() * r.matrix() - nalgebra::Matrix3::identity())
+                .abs()
+                .max()
+                < 1e-12
+        );
     }
     assert!(mean.abs().max() < 0.01, "{mean}");
     // the angle's distribution in 6 bins: P(θ ≤ t) = (t − sin t)/π
@@ -32,7 +37,10 @@ fn uniform_rotations_are_near_uniform() {
     for (k, &count) in bins.iter().enumerate() {
         let (a, b) = (k as f64 * PI / 6.0, (k + 1) as f64 * PI / 6.0);
         let expected = cdf(b) - cdf(a);
-        assert!((count as f64 / n as f64 - expected).abs() < 0.01, "bin {k}: {count} vs {expected}");
+        assert!(
+            (count as f64 / n as f64 - expected).abs() < 0.01,
+            "bin {k}: {count} vs {expected}"
+        );
     }
     // the tool z axis in 5 bands of equal area
     let mut bands = [0usize; 5];
@@ -81,7 +89,8 @@ fn fractions_match_the_spherical_cap() {
     let dir = nalgebra::Vector3::new(1.0, 0.6, 0.4).normalize();
     let rhos = [0.5, 0.8, 0.95, 1.1, 1.25, 1.4];
     let positions: Vec<[f64; 3]> = rhos.iter().map(|&r| (dir * r).into()).collect();
-    let fractions = orientation_fractions(&arm, &solver, &positions, &rotations, &IkOptions::default()).unwrap();
+    let fractions =
+        orientation_fractions(&arm, &solver, &positions, &rotations, &IkOptions::default()).unwrap();
     for (&rho, &f) in rhos.iter().zip(&fractions) {
         let c = (rho * rho + ell * ell - 1.0) / (2.0 * rho * ell);
         let expected = ((1.0 - c) / 2.0).clamp(0.0, 1.0);
@@ -103,15 +112,38 @@ fn limits_and_bad_input() {
     let free = orientation_fractions(&arm, &solver, &p, &rotations, &IkOptions::default()).unwrap();
     let mut table = arm.dh().unwrap().clone();
     table.rows[4] = table.rows[4].clone().limits(-0.5, 0.5); // θ₅ within ±0.5 rad
-    let limited = table.builder("ball-limited").unwrap().tool(*arm.tool()).build().unwrap();
+    let limited = table
+        .builder("ball-limited")
+        .unwrap()
+        .tool(*arm.tool())
+        .build()
+        .unwrap();
     let limited_solver = IkSolver::new(&limited);
     let f = orientation_fractions(&limited, &limited_solver, &p, &rotations, &IkOptions::default()).unwrap();
     assert_eq!(free[0], 1.0);
     assert!(f[0] < 0.9, "{f:?}");
     assert!(orientation_fractions(&arm, &solver, &p, &[], &IkOptions::default()).is_err());
-    assert!(orientation_fractions(&arm, &solver, &[[f64::NAN, 0.0, 0.0]], &rotations, &IkOptions::default()).is_err());
+    assert!(
+        orientation_fractions(
+            &arm,
+            &solver,
+            &[[f64::NAN, 0.0, 0.0]],
+            &rotations,
+            &IkOptions::default()
+        )
+        .is_err()
+    );
     let other = jointspace::model::zoo::planar_2r(1.0, 1.0).unwrap();
-    assert!(orientation_fractions(&arm, &IkSolver::new(&other), &p, &rotations, &IkOptions::default()).is_err());
+    assert!(
+        orientation_fractions(
+            &arm,
+            &IkSolver::new(&other),
+            &p,
+            &rotations,
+            &IkOptions::default()
+        )
+        .is_err()
+    );
     assert!(dexterous_volume(&[1.0], 0.0, 1.0).is_err());
     assert!(dexterous_volume(&[1.0], 1.0, -1.0).is_err());
 }

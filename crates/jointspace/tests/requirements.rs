@@ -40,13 +40,16 @@ fn arm(tau_max: [f64; 2], qd_max: [f64; 2], eta: [f64; 2]) -> Model {
         },
         ..DhRow::revolute(a, 0.0, 0.0, 0.0)
     };
-    DhTable::new(DhConvention::Modified, vec![row(0.0, M1, L1, 0), row(L1, M2, L2, 1)])
-        .builder("2r")
-        .unwrap()
-        .tool(transl(L2, 0.0, 0.0))
-        .gravity(Vector3::new(0.0, -G, 0.0))
-        .build()
-        .unwrap()
+    DhTable::new(
+        DhConvention::Modified,
+        vec![row(0.0, M1, L1, 0), row(L1, M2, L2, 1)],
+    )
+    .builder("2r")
+    .unwrap()
+    .tool(transl(L2, 0.0, 0.0))
+    .gravity(Vector3::new(0.0, -G, 0.0))
+    .build()
+    .unwrap()
 }
 
 /// Circuit assembly (x, y, z, yaw) on the SCARA, a 3-DoF haptic positioner on the Puma, a
@@ -58,13 +61,30 @@ fn task_dof_examples() {
     assert_eq!((fit.task_dof, fit.robot_dof, fit.redundancy), (4, 4, 0));
     assert_eq!((fit.full_rank, fit.min_rank), (200, 4));
     let haptic = task_fit(&zoo::puma560().unwrap(), TaskAxes::Translation, 200, 1, 1e-9).unwrap();
-    assert_eq!((haptic.task_dof, haptic.redundancy, haptic.full_rank), (3, 3, 200));
-    let planar = task_fit(&zoo::planar_2r(1.0, 1.0).unwrap(), TaskAxes::Translation, 50, 1, 1e-9).unwrap();
+    assert_eq!(
+        (haptic.task_dof, haptic.redundancy, haptic.full_rank),
+        (3, 3, 200)
+    );
+    let planar = task_fit(
+        &zoo::planar_2r(1.0, 1.0).unwrap(),
+        TaskAxes::Translation,
+        50,
+        1,
+        1e-9,
+    )
+    .unwrap();
     assert_eq!((planar.redundancy, planar.full_rank, planar.min_rank), (-1, 0, 2));
     let panda = task_fit(&zoo::panda().unwrap(), TaskAxes::All, 100, 1, 1e-9).unwrap();
     assert_eq!((panda.redundancy, panda.full_rank), (1, 100));
     // the SCARA cannot roll
-    let roll = task_fit(&zoo::scara().unwrap(), TaskAxes::parse("vx wx").unwrap(), 20, 1, 1e-9).unwrap();
+    let roll = task_fit(
+        &zoo::scara().unwrap(),
+        TaskAxes::parse("vx wx").unwrap(),
+        20,
+        1,
+        1e-9,
+    )
+    .unwrap();
     assert_eq!(roll.full_rank, 0);
     assert!(task_fit(&zoo::scara().unwrap(), assembly, 0, 1, 1e-9).is_err());
 }
@@ -82,11 +102,17 @@ fn payload_against_statics_by_hand() {
     let bound2 = (12.0 - g2) / (G * L2 * c12);
     let mut ws = RequirementsWorkspace::new(&model);
     let p = payload_capacity(&model, &mut ws, &q, None).unwrap();
-    assert!((p.mass - bound1.min(bound2)).abs() < 1e-12, "{p:?} vs {bound1}, {bound2}");
+    assert!(
+        (p.mass - bound1.min(bound2)).abs() < 1e-12,
+        "{p:?} vs {bound1}, {bound2}"
+    );
     assert_eq!(p.limiting_joint, Some(if bound1 < bound2 { 0 } else { 1 }));
     assert!(p.self_supporting);
     // the payload as a body on the tool: the limiting joint's gravity torque is at its limit
-    let loaded = model.clone().with_payload(p.mass, Vector3::zeros(), nalgebra::Matrix3::zeros()).unwrap();
+    let loaded = model
+        .clone()
+        .with_payload(p.mass, Vector3::zeros(), nalgebra::Matrix3::zeros())
+        .unwrap();
     let mut dws = DynamicsWorkspace::new(&loaded);
     let tau = gravity(&loaded, &mut dws, &q, None).unwrap();
     let i = p.limiting_joint.unwrap();
@@ -119,7 +145,10 @@ fn tool_speed_against_inverse_jacobian() {
         let qd2 = (-(L1 * c1 + L2 * c12) * u[0] - (L1 * s1 + L2 * s12) * u[1]) / det;
         let expected = (qd_max[0] / qd1.abs()).min(qd_max[1] / qd2.abs());
         let s = max_tool_speed(&model, &mut ws, &q, [u[0], u[1], 0.0]).unwrap();
-        assert!((s.speed - expected).abs() < 1e-9 * expected, "{u:?}: {s:?} vs {expected}");
+        assert!(
+            (s.speed - expected).abs() < 1e-9 * expected,
+            "{u:?}: {s:?} vs {expected}"
+        );
         assert!(!s.lost);
     }
     // stretched: the radial direction is lost, the tangent has q̇ = [l₁ + l₂, l₂] / ((l₁ + l₂)² + l₂²)
@@ -128,7 +157,13 @@ fn tool_speed_against_inverse_jacobian() {
     let k = (L1 + L2).powi(2) + L2 * L2;
     let expected = (qd_max[0] / ((L1 + L2) / k)).min(qd_max[1] / (L2 / k));
     assert!((s.speed - expected).abs() < 1e-9 * expected);
-    let radial = max_tool_speed(&model, &mut ws, &[0.4, 0.0], [(0.4f64).cos(), (0.4f64).sin(), 0.0]).unwrap();
+    let radial = max_tool_speed(
+        &model,
+        &mut ws,
+        &[0.4, 0.0],
+        [(0.4f64).cos(), (0.4f64).sin(), 0.0],
+    )
+    .unwrap();
     assert!(radial.lost && radial.speed == 0.0);
     assert!(max_tool_speed(&model, &mut ws, &q, [0.0, 0.0, 1.0]).unwrap().lost); // out of the plane
     assert!(max_tool_speed(&model, &mut ws, &q, [0.0; 3]).is_err());
@@ -153,7 +188,10 @@ fn resolution_by_hand() {
     assert!((r.joint[0] - dq[0]).abs() < 1e-18 && (r.joint[1] - dq[1]).abs() < 1e-18);
     let dx = (L1 * s1 + L2 * s12) * dq[0] + L2 * s12.abs() * dq[1];
     let dy = (L1 * c1 + L2 * c12).abs() * dq[0] + L2 * c12.abs() * dq[1];
-    assert!((r.axes[0] - dx).abs() < 1e-15 && (r.axes[1] - dy).abs() < 1e-15, "{r:?}");
+    assert!(
+        (r.axes[0] - dx).abs() < 1e-15 && (r.axes[1] - dy).abs() < 1e-15,
+        "{r:?}"
+    );
     assert!(r.axes[2] == 0.0 && (r.axes[5] - (dq[0] + dq[1])).abs() < 1e-15);
     assert!((r.position - dx.hypot(dy)).abs() < 1e-15);
     // joint side: η does not count
@@ -164,7 +202,9 @@ fn resolution_by_hand() {
     let r = positioning_resolution(&model, &mut ws, &q, &[joint_side, enc]).unwrap();
     assert!((r.joint[0] - TAU / 2048.0).abs() < 1e-15);
     let tacho = Sensor::Tachometer { noise: 0.0 };
-    let err = positioning_resolution(&model, &mut ws, &q, &[enc, tacho]).unwrap_err().to_string();
+    let err = positioning_resolution(&model, &mut ws, &q, &[enc, tacho])
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("joint 2") && err.contains("tachometer"), "{err}");
     assert!(positioning_resolution(&model, &mut ws, &q, &[enc]).is_err());
 }

@@ -48,7 +48,12 @@ pub fn uniform_rotations(count: usize, seed: u64) -> Result<Vec<Rotation3<f64>>>
             let (u1, u2, u3) = (u(0), u(1), u(2));
             let (a, b) = ((1.0 - u1).sqrt(), u1.sqrt());
             // Shoemake: (x, y, z, w)
-            let q = Quaternion::new(b * (tau * u3).cos(), a * (tau * u2).sin(), a * (tau * u2).cos(), b * (tau * u3).sin());
+            let q = Quaternion::new(
+                b * (tau * u3).cos(),
+                a * (tau * u2).sin(),
+                a * (tau * u2).cos(),
+                b * (tau * u3).sin(),
+            );
             UnitQuaternion::from_quaternion(q).to_rotation_matrix()
         })
         .collect())
@@ -84,7 +89,10 @@ pub fn orientation_fractions(
     options: &IkOptions,
 ) -> Result<Vec<f64>> {
     if orientations.is_empty() {
-        return Err(Error::invalid_argument("orientations", "need at least one orientation"));
+        return Err(Error::invalid_argument(
+            "orientations",
+            "need at least one orientation",
+        ));
     }
     if let Some(k) = positions.iter().position(|p| p.iter().any(|v| !v.is_finite())) {
         return Err(Error::invalid_argument(

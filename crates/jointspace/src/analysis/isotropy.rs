@@ -94,7 +94,13 @@ pub(crate) fn task_singular_values(j: &Matrix6xX<f64>, rows: [bool; 6], length: 
 }
 
 /// 1/κ of the task Jacobian at `q` (0 at a singularity).
-fn inverse_condition(model: &Model, data: &mut Data, j: &mut Matrix6xX<f64>, q: &[f64], o: &IsotropyOptions) -> f64 {
+fn inverse_condition(
+    model: &Model,
+    data: &mut Data,
+    j: &mut Matrix6xX<f64>,
+    q: &[f64],
+    o: &IsotropyOptions,
+) -> f64 {
     if jacobian(model, data, q, ReferenceFrame::Aligned, j).is_err() {
         return 0.0;
     }
@@ -130,13 +136,21 @@ pub fn isotropic_configuration(model: &Model, options: &IsotropyOptions) -> Resu
     if !(options.length.is_finite() && options.length > 0.0) {
         return Err(Error::invalid_argument(
             "length",
-            format!("characteristic length {} m must be finite and > 0", options.length),
+            format!(
+                "characteristic length {} m must be finite and > 0",
+                options.length
+            ),
         ));
     }
     let ranges: Vec<(f64, f64)> = model.joints().iter().map(|j| j.sample_range()).collect();
     let mut rng = Rng::new(options.seed);
     let starts: Vec<Vec<f64>> = (0..options.starts)
-        .map(|_| ranges.iter().map(|&(lo, hi)| lo + (hi - lo) * rng.uniform()).collect())
+        .map(|_| {
+            ranges
+                .iter()
+                .map(|&(lo, hi)| lo + (hi - lo) * rng.uniform())
+                .collect()
+        })
         .collect();
     let results: Vec<(Vec<f64>, f64, usize)> = starts
         .into_par_iter()
@@ -179,7 +193,11 @@ fn nelder_mead(
     for i in 0..n {
         let (lo, hi) = ranges[i];
         let step = 0.1 * (hi - lo);
-        pts[i + 1][i] = if x0[i] + step <= hi { x0[i] + step } else { x0[i] - step };
+        pts[i + 1][i] = if x0[i] + step <= hi {
+            x0[i] + step
+        } else {
+            x0[i] - step
+        };
     }
     let mut fs: Vec<f64> = pts.iter().map(|p| f(p)).collect();
     let mut evals = n + 1;

@@ -37,7 +37,11 @@ impl RequirementsWorkspace {
     /// An error unless the workspace was made for a model with `model`'s joint count.
     fn check(&self, model: &Model) -> Result<()> {
         if self.jacobian.ncols() != model.dof() {
-            return Err(Error::dimension("workspace (joints)", self.jacobian.ncols(), model.dof()));
+            return Err(Error::dimension(
+                "workspace (joints)",
+                self.jacobian.ncols(),
+                model.dof(),
+            ));
         }
         Ok(())
     }
@@ -45,7 +49,13 @@ impl RequirementsWorkspace {
     /// The aligned tool Jacobian at q into the workspace's buffer.
     fn jacobian_at(&mut self, model: &Model, q: &[f64]) -> Result<&Matrix6xX<f64>> {
         self.check(model)?;
-        jacobian(model, &mut self.data, q, ReferenceFrame::Aligned, &mut self.jacobian)?;
+        jacobian(
+            model,
+            &mut self.data,
+            q,
+            ReferenceFrame::Aligned,
+            &mut self.jacobian,
+        )?;
         Ok(&self.jacobian)
     }
 }
@@ -88,7 +98,10 @@ pub fn task_fit(model: &Model, axes: TaskAxes, samples: usize, seed: u64, tol: f
         return Err(Error::invalid_argument("samples", "need at least one sample"));
     }
     if !(tol.is_finite() && tol > 0.0) {
-        return Err(Error::invalid_argument("tol", format!("{tol} must be finite and > 0")));
+        return Err(Error::invalid_argument(
+            "tol",
+            format!("{tol} must be finite and > 0"),
+        ));
     }
     let rows = axes.rows();
     let m = rows.iter().filter(|&&r| r).count();
@@ -207,10 +220,13 @@ pub fn payload_capacity(
 /// ```
 pub fn payload_map(model: &Model, qs: &[f64], gravity_world: Option<Vector3<f64>>) -> Result<Vec<Payload>> {
     let n = model.dof();
-    if qs.len() % n != 0 {
+    if !qs.len().is_multiple_of(n) {
         return Err(Error::invalid_argument(
             "qs",
-            format!("has length {}, not a multiple of n = {n} (rows of joint vectors)", qs.len()),
+            format!(
+                "has length {}, not a multiple of n = {n} (rows of joint vectors)",
+                qs.len()
+            ),
         ));
     }
     qs.par_chunks(n)
@@ -261,7 +277,10 @@ pub fn max_tool_speed(
     let u = Vector3::from(direction);
     let norm = u.norm();
     if norm == 0.0 {
-        return Err(Error::invalid_argument("direction", "must not be the zero vector"));
+        return Err(Error::invalid_argument(
+            "direction",
+            "must not be the zero vector",
+        ));
     }
     let u = u / norm;
     let j = ws.jacobian_at(model, q)?;
