@@ -57,7 +57,8 @@ pub struct Isotropic {
 /// `j`, the linear rows divided by `length`, with no heap allocation: the k×k Gram matrix
 /// (A Aᵀ when m ≤ n, else Aᵀ A, so k ≤ 6) sits in a 6×6 block diagonal padded with −1, whose
 /// eigenvalues are those of the Gram matrix and the pads. Returns (σ in the first k entries,
-/// k).
+/// k). The Gram matrix squares the condition number: σᵢ below about √ε σ₁ ≈ 1.5e-8 σ₁ come out
+/// as round-off (tested against nalgebra's SVD to 1e-7 σ₁).
 pub(crate) fn task_singular_values(j: &Matrix6xX<f64>, rows: [bool; 6], length: f64) -> ([f64; 6], usize) {
     let mut idx = [0usize; 6];
     let mut m = 0;
@@ -261,4 +262,39 @@ fn nelder_mead(
     }
     let best = (0..=n).min_by(|&a, &b| fs[a].total_cmp(&fs[b])).unwrap_or(0);
     (pts[best].clone(), fs[best], evals)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The padded-Gram singular values agree with nalgebra's SVD of the selected rows, for
+    /// m < n, m = n and m > n, with and without the length scaling.
+    #[test]
+    fn task_singular_values_match_the_svd() {
+        let mut rng = Rng::new(5);
+        for n in [1, 2, 3, 6, 7] {
+            let j = Matrix6xX::from_fn(n, |_, _| 2.0 * rng.uniform() - 1.0);
+            for mask in 1u32..64 {
+                let rows: [bool; 6] = std::array::from_fn(|r| mask & (1 << r) != 0);
+                for length in [1.0, 0.3] {
+                    let (s, k) = task_singular_values(&j, rows, length);
+                    let picked: Vec<usize> = (0..6).filter(|&r| rows[r]).collect();
+                    let a = nalgebra::DMatrix::from_fn(picked.len(), n, |r, c| {
+                        let row = picked[r];
+                        j[(row, c)] / if row < 3 { length } else { 1.0 }
+                    });
+                    let mut reference: Vec<f64> = a.singular_values().iter().copied().collect();
+                    reference.sort_by(|x, y| y.total_cmp(x));
+                    assert_eq!(k, reference.len().min(picked.len().min(n)));
+                    for i in 0..k {
+                        assert!(
+                            (s[i] - reference[i]).abs() < 1e-7 * reference[0].max(1.0),
+                            "n {n} mask {mask}"
+                        );
+                    }
+                }
+            }
+        }
+    }
 }

@@ -81,7 +81,10 @@ pub struct TaskFit {
 /// at the tool, e.g. `"vx vy vz wz"` for circuit assembly, `"vx vy vz"` for a 3-DoF haptic
 /// positioner, course §10): m against n, the redundancy n − m, and the rank of the task rows
 /// of the Jacobian at `samples` configurations drawn (seeded by `seed`) uniformly from the
-/// joints' sample ranges, with relative rank tolerance `tol`. Rank m at almost every sample
+/// joints' sample ranges, with relative rank tolerance `tol` (σ > tol · max(σ₁, 1); values
+/// below 1e-7 count as 1e-7: the ranks come from the eigenvalues of J Jᵀ, which square the
+/// condition number, so singular values below √ε σ₁ ≈ 1.5e-8 σ₁ are not resolved). Rank m at
+/// almost every sample
 /// means the arm can serve the task's axes independently; rank below m everywhere means
 /// it cannot (a planar arm asked for z).
 ///
@@ -121,7 +124,7 @@ pub fn task_fit(model: &Model, axes: TaskAxes, samples: usize, seed: u64, tol: f
             |ws, q| match ws.jacobian_at(model, q) {
                 Ok(j) => {
                     let (s, k) = task_singular_values(j, rows, 1.0);
-                    let threshold = tol * s[0].max(1.0);
+                    let threshold = tol.max(1e-7) * s[0].max(1.0);
                     s[..k].iter().filter(|&&v| v > threshold).count()
                 }
                 Err(_) => 0,
