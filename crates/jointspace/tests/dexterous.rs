@@ -147,3 +147,25 @@ fn limits_and_bad_input() {
     assert!(dexterous_volume(&[1.0], 0.0, 1.0).is_err());
     assert!(dexterous_volume(&[1.0], 1.0, -1.0).is_err());
 }
+
+/// The numeric solver (LM with restarts) finds the same fractions as the closed form.
+#[test]
+fn numeric_ik_agrees_with_the_closed_form() {
+    let arm = ball_arm(0.3);
+    let solver = IkSolver::new(&arm);
+    let rotations = uniform_rotations(100, 2).unwrap();
+    let positions = [[0.4, 0.3, 0.2], [0.7, 0.5, 0.4], [0.3, -0.9, 0.1]];
+    let closed = orientation_fractions(&arm, &solver, &positions, &rotations, &IkOptions::default()).unwrap();
+    let numeric_opts = IkOptions {
+        method: jointspace::ik::IkMethod::Dls,
+        max_restarts: 20,
+        ..Default::default()
+    };
+    let numeric = orientation_fractions(&arm, &solver, &positions, &rotations, &numeric_opts).unwrap();
+    for (c, n) in closed.iter().zip(&numeric) {
+        assert!(
+            (c - n).abs() <= 0.03,
+            "closed form {closed:?}, numeric {numeric:?}"
+        );
+    }
+}
