@@ -3,6 +3,7 @@
 //! Each function converts its arguments, makes one core call and maps errors to the
 //! exceptions of `jointspace.exceptions`. No numerics live here.
 
+mod analysis;
 mod batched;
 mod contact;
 mod control;
@@ -39,6 +40,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     trajectory::register(m)?;
     control::register(m)?;
     contact::register(m)?;
+    analysis::register(m)?;
     force_control::register(m)?;
     drives::register(m)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;

@@ -2,6 +2,7 @@
 //! worker of a batched call. Each algorithm family's workspace is a field; none holds results
 //! between calls.
 
+use jointspace::analysis::RequirementsWorkspace;
 use jointspace::dynamics::DynamicsWorkspace;
 use jointspace::ik::IkWorkspace;
 use jointspace::kinematics::{FramePoses, LinkVelocities};
@@ -25,6 +26,8 @@ pub struct Workspace {
     pub wrenches: LinkWrenches,
     /// Inverse-kinematics scratch space (the solver's facts live once in the `PyModel`).
     pub ik: IkWorkspace,
+    /// Statics scratch of the task requirements (payload, tool speed, resolution).
+    pub requirements: RequirementsWorkspace,
 }
 
 impl Workspace {
@@ -38,6 +41,7 @@ impl Workspace {
             velocities: LinkVelocities::new(model),
             wrenches: LinkWrenches::new(model),
             ik: IkWorkspace::new(model),
+            requirements: RequirementsWorkspace::new(model),
         }
     }
 }
