@@ -5,8 +5,8 @@
 use std::sync::Arc;
 
 use jointspace::analysis::{
-    self, DexterityMap, IsotropyOptions, MapQuantity, MapRows, SingularityOptions, Statistic, TaskAxes, Workspace,
-    WorkspaceOptions,
+    self, DexterityMap, IsotropyOptions, MapQuantity, MapRows, SingularityOptions, Statistic, TaskAxes,
+    Workspace, WorkspaceOptions,
 };
 use jointspace::ik::{IkOptions, IkSolver, IkWorkspace};
 use jointspace::{Error, Model};
@@ -19,7 +19,10 @@ use crate::drives::PySensor;
 use crate::model::PyModel;
 
 /// (k, 3) array of points.
-fn points<'py>(py: Python<'py>, p: &[jointspace::nalgebra::Vector3<f64>]) -> PyResult<Bound<'py, PyArray2<f64>>> {
+fn points<'py>(
+    py: Python<'py>,
+    p: &[jointspace::nalgebra::Vector3<f64>],
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let flat: Vec<f64> = p.iter().flat_map(|v| [v.x, v.y, v.z]).collect();
     PyArray1::from_vec(py, flat).reshape([p.len(), 3])
 }
@@ -30,7 +33,10 @@ type Image<'py> = (Bound<'py, PyArray2<f64>>, (f64, f64, f64, f64));
 fn image<'py, T: Copy + Into<f64>>(py: Python<'py>, s: &analysis::Slice<T>) -> PyResult<Image<'py>> {
     let values: Vec<f64> = s.values.iter().map(|&v| v.into()).collect();
     let [a, b, c, d] = s.extent;
-    Ok((PyArray1::from_vec(py, values).reshape([s.height, s.width])?, (a, b, c, d)))
+    Ok((
+        PyArray1::from_vec(py, values).reshape([s.height, s.width])?,
+        (a, b, c, d),
+    ))
 }
 
 fn axis(name: &str) -> PyResult<usize> {
@@ -108,7 +114,12 @@ impl PyWorkspace {
 
     /// (samples (k,), volume (k,)): the volume as the sample count grows, from the same run.
     fn convergence<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>) {
-        let (n, v): (Vec<f64>, Vec<f64>) = self.inner.convergence().into_iter().map(|(n, v)| (n as f64, v)).unzip();
+        let (n, v): (Vec<f64>, Vec<f64>) = self
+            .inner
+            .convergence()
+            .into_iter()
+            .map(|(n, v)| (n as f64, v))
+            .unzip();
         (PyArray1::from_vec(py, n), PyArray1::from_vec(py, v))
     }
 
@@ -134,7 +145,12 @@ impl PyWorkspace {
     /// WS₂: at each occupied voxel centre (as in `points`), the fraction of `orientations`
     /// uniformly spread tool orientations that inverse kinematics reaches, joint limits kept.
     #[pyo3(signature = (orientations = 64, seed = 0))]
-    fn dexterous<'py>(&self, py: Python<'py>, orientations: usize, seed: u64) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn dexterous<'py>(
+        &self,
+        py: Python<'py>,
+        orientations: usize,
+        seed: u64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let centres: Vec<[f64; 3]> = self.inner.occupied().iter().map(|p| [p.x, p.y, p.z]).collect();
         let (model, solver) = (&self.model, &self.solver);
         let fractions = py
@@ -158,7 +174,9 @@ impl PyWorkspace {
     #[pyo3(signature = (length = None))]
     fn dexterity_map(&self, py: Python<'_>, length: Option<f64>) -> PyResult<PyDexterityMap> {
         let rows = length.map_or(MapRows::Position, |length| MapRows::Full { length });
-        let inner = py.detach(|| analysis::dexterity_map(&self.model, &self.inner, rows)).py()?;
+        let inner = py
+            .detach(|| analysis::dexterity_map(&self.model, &self.inner, rows))
+            .py()?;
         Ok(PyDexterityMap { inner })
     }
 }
@@ -174,26 +192,53 @@ impl PyDexterityMap {
     /// A layer of `quantity` ("manipulability", "inverse_condition", "sigma_min") by
     /// `statistic` ("mean", "max"): (image, extent), NaN where no sample fell.
     #[pyo3(signature = (axis = "z", value = 0.0, quantity = "manipulability", statistic = "mean"))]
-    fn slice<'py>(&self, py: Python<'py>, axis: &str, value: f64, quantity: &str, statistic: &str) -> PyResult<Image<'py>> {
+    fn slice<'py>(
+        &self,
+        py: Python<'py>,
+        axis: &str,
+        value: f64,
+        quantity: &str,
+        statistic: &str,
+    ) -> PyResult<Image<'py>> {
         let s = self
             .inner
-            .slice(self::axis(axis)?, value, self::quantity(quantity)?, self::statistic(statistic)?)
+            .slice(
+                self::axis(axis)?,
+                value,
+                self::quantity(quantity)?,
+                self::statistic(statistic)?,
+            )
             .py()?;
         image(py, &s)
     }
 
     /// The per-voxel values at the occupied voxels, in the order of `Workspace.points`.
     #[pyo3(signature = (quantity = "manipulability", statistic = "mean"))]
-    fn values<'py>(&self, py: Python<'py>, quantity: &str, statistic: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let all = self.inner.values(self::quantity(quantity)?, self::statistic(statistic)?);
-        let occupied = self.inner.counts().iter().zip(all).filter(|(c, _)| **c > 0).map(|(_, v)| v);
+    fn values<'py>(
+        &self,
+        py: Python<'py>,
+        quantity: &str,
+        statistic: &str,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let all = self
+            .inner
+            .values(self::quantity(quantity)?, self::statistic(statistic)?);
+        let occupied = self
+            .inner
+            .counts()
+            .iter()
+            .zip(all)
+            .filter(|(c, _)| **c > 0)
+            .map(|(_, v)| v);
         Ok(PyArray1::from_vec(py, occupied.collect()))
     }
 
     /// The volume average of `quantity` over the workspace (voxels weighted by volume).
     #[pyo3(signature = (quantity = "manipulability", statistic = "mean"))]
     fn average(&self, quantity: &str, statistic: &str) -> PyResult<f64> {
-        Ok(self.inner.volume_average(self::quantity(quantity)?, self::statistic(statistic)?))
+        Ok(self
+            .inner
+            .volume_average(self::quantity(quantity)?, self::statistic(statistic)?))
     }
 
     /// Gosselin and Angeles' global conditioning index ∫ 1/κ dW / ∫ dW, in [0, 1].
@@ -205,7 +250,9 @@ impl PyDexterityMap {
     /// The fraction of the workspace volume whose 1/κ (by `statistic`) is at least `threshold`.
     #[pyo3(signature = (threshold, statistic = "mean"))]
     fn well_conditioned_fraction(&self, threshold: f64, statistic: &str) -> PyResult<f64> {
-        self.inner.well_conditioned_fraction(threshold, self::statistic(statistic)?).py()
+        self.inner
+            .well_conditioned_fraction(threshold, self::statistic(statistic)?)
+            .py()
     }
 }
 
@@ -229,7 +276,10 @@ pub struct PyLengthSum {
 #[pymethods]
 impl PyLengthSum {
     fn __repr__(&self) -> String {
-        format!("LengthSum(table={:.6}, tool={:.6}, total={:.6})", self.table, self.tool, self.total)
+        format!(
+            "LengthSum(table={:.6}, tool={:.6}, total={:.6})",
+            self.table, self.tool, self.total
+        )
     }
 }
 
@@ -238,14 +288,22 @@ impl PyModel {
     /// The reachable workspace from `samples` uniform joint samples (seeded by `seed`) binned
     /// into voxels of edge `voxel` m (default: sized from the arm), in Rust threads.
     #[pyo3(signature = (samples = 1_000_000, voxel = None, seed = 0))]
-    fn workspace(&self, py: Python<'_>, samples: usize, voxel: Option<f64>, seed: u64) -> PyResult<PyWorkspace> {
+    fn workspace(
+        &self,
+        py: Python<'_>,
+        samples: usize,
+        voxel: Option<f64>,
+        seed: u64,
+    ) -> PyResult<PyWorkspace> {
         let options = WorkspaceOptions {
             samples,
             seed,
             voxel,
             grid: None,
         };
-        let inner = py.detach(|| analysis::reachable_workspace(&self.model, &options)).py()?;
+        let inner = py
+            .detach(|| analysis::reachable_workspace(&self.model, &options))
+            .py()?;
         Ok(PyWorkspace {
             model: Arc::clone(&self.model),
             solver: Arc::clone(&self.ik),
@@ -264,9 +322,10 @@ impl PyModel {
         })
     }
 
-    /// Q_L = L / ∛W (planar: L / √A) with the length sum's table L and the `workspace`'s volume.
+    /// Q_L = L / ∛W (planar: L / √A), with L the length sum to the tool point (`total`, which
+    /// counts the last link a planar arm keeps in its tool frame) and W the `workspace`'s volume.
     fn structural_length_index(&self, workspace: PyRef<'_, PyWorkspace>) -> PyResult<f64> {
-        let l = analysis::length_sum(&self.model).py()?.table;
+        let l = analysis::length_sum(&self.model).py()?.total;
         let w = workspace.inner.reachable_volume();
         if workspace.inner.grid().is_planar() {
             analysis::structural_length_index_planar(l, w).py()
@@ -293,7 +352,9 @@ impl PyModel {
             seed,
             ..IsotropyOptions::default()
         };
-        let best = py.detach(|| analysis::isotropic_configuration(&self.model, &options)).py()?;
+        let best = py
+            .detach(|| analysis::isotropic_configuration(&self.model, &options))
+            .py()?;
         Ok((PyArray1::from_vec(py, best.q), best.inverse_condition))
     }
 
@@ -313,12 +374,20 @@ impl PyModel {
         };
         let mut work = IkWorkspace::new(&self.model);
         let c = analysis::classify_singularity(&self.model, &self.ik, &mut work, &q, &options).py()?;
-        Ok((c.kind.as_str(), PyArray1::from_slice(py, &c.direction), c.plus, c.minus))
+        Ok((
+            c.kind.as_str(),
+            PyArray1::from_slice(py, &c.direction),
+            c.plus,
+            c.minus,
+        ))
     }
 
     /// The largest point mass (kg) at the tool the effort limits hold after gravity, at q
     /// (..., n) → (...,); infinite where no limit binds, 0 where the arm cannot hold itself.
-    fn payload_capacity<'py>(slf: &Bound<'py, Self>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    fn payload_capacity<'py>(
+        slf: &Bound<'py, Self>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let n = slf.borrow().model.dof();
         map_rows(slf, &[(q, "q", n)], &[], |m, w, q, out| {
             out[0] = analysis::payload_capacity(m, &mut w.requirements, q[0], None)?.mass;
@@ -350,16 +419,25 @@ impl PyModel {
         sensors: Vec<PyRef<'py, PySensor>>,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64, f64)> {
         let sensors: Vec<_> = sensors.iter().map(|s| s.sensor).collect();
-        let r = analysis::positioning_resolution(&self.model, &mut self.work.requirements, &q, &sensors).py()?;
+        let r =
+            analysis::positioning_resolution(&self.model, &mut self.work.requirements, &q, &sensors).py()?;
         Ok((PyArray1::from_slice(py, &r.axes), r.position, r.orientation))
     }
 
     /// The task's DOF against the robot's over `samples` seeded configurations: (task dof m,
     /// redundancy n − m, samples where the task rows had rank m, the smallest rank met).
     #[pyo3(signature = (axes, samples = 1000, seed = 0))]
-    fn task_fit(&self, py: Python<'_>, axes: &str, samples: usize, seed: u64) -> PyResult<(usize, i64, usize, usize)> {
+    fn task_fit(
+        &self,
+        py: Python<'_>,
+        axes: &str,
+        samples: usize,
+        seed: u64,
+    ) -> PyResult<(usize, i64, usize, usize)> {
         let axes = TaskAxes::parse(axes).py()?;
-        let fit = py.detach(|| analysis::task_fit(&self.model, axes, samples, seed, 1e-9)).py()?;
+        let fit = py
+            .detach(|| analysis::task_fit(&self.model, axes, samples, seed, 1e-9))
+            .py()?;
         Ok((fit.task_dof, fit.redundancy, fit.full_rank, fit.min_rank))
     }
 }

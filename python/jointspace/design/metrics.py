@@ -39,10 +39,41 @@ def reach(robot: Any, samples: int, seed: int) -> float:
     return float(np.linalg.norm(tips - base, axis=1).max())
 
 
+def reachable_volume(robot: Any, samples: int, seed: int) -> float:
+    """The reachable workspace's volume (m³; m² for a planar arm) from ``samples`` joint samples
+    on the default voxel grid (``robot.workspace``)."""
+    return float(robot.workspace(samples=samples, seed=seed).reachable_volume)
+
+
+def length_sum(robot: Any, samples: int, seed: int) -> float:
+    """The course's length sum L to the tool point (``robot.length_sum().total``), m."""
+    return float(robot.length_sum().total)
+
+
+def structural_length_index(robot: Any, samples: int, seed: int) -> float:
+    """Q_L = L / ∛W (planar: L / √A); smaller is better."""
+    return float(robot.structural_length_index(robot.workspace(samples=samples, seed=seed)))
+
+
+def gci(robot: Any, samples: int, seed: int) -> float:
+    """Gosselin and Angeles' global conditioning index of the position rows over the workspace."""
+    return float(robot.workspace(samples=samples, seed=seed).dexterity_map().gci)
+
+
+def peak_payload(robot: Any, samples: int, seed: int) -> float:
+    """The largest payload (kg) the effort limits hold after gravity, over joint samples."""
+    return float(np.max(robot.payload_capacity(_configurations(robot, samples, seed))))
+
+
 #: The metrics known by name.
 METRICS: dict[str, Metric] = {
     "mean_manipulability": mean_manipulability,
     "reach": reach,
+    "reachable_volume": reachable_volume,
+    "length_sum": length_sum,
+    "structural_length_index": structural_length_index,
+    "gci": gci,
+    "peak_payload": peak_payload,
 }
 
 
