@@ -143,7 +143,9 @@ impl PyWorkspace {
     }
 
     /// WS₂: at each occupied voxel centre (as in `points`), the fraction of `orientations`
-    /// uniformly spread tool orientations that inverse kinematics reaches, joint limits kept.
+    /// tool orientations that inverse kinematics reaches, joint limits kept: spread uniformly
+    /// over all rotations (seeded), or for a planar arm its tool orientation at q = 0 turned
+    /// about the plane's normal in equal steps.
     #[pyo3(signature = (orientations = 64, seed = 0))]
     fn dexterous<'py>(
         &self,
@@ -152,10 +154,17 @@ impl PyWorkspace {
         seed: u64,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let centres: Vec<[f64; 3]> = self.inner.occupied().iter().map(|p| [p.x, p.y, p.z]).collect();
-        let (model, solver) = (&self.model, &self.solver);
+        let (model, solver, grid) = (&self.model, &self.solver, self.inner.grid());
         let fractions = py
             .detach(|| {
-                let rotations = analysis::uniform_rotations(orientations, seed)?;
+                let rotations = if grid.is_planar() {
+                    let mut data = jointspace::Data::new(model);
+                    jointspace::kinematics::forward_kinematics(model, &mut data, &vec![0.0; model.dof()])?;
+                    let normal = grid.axes().column(2).into_owned();
+                    analysis::in_plane_rotations(&data.tool_pose.rotation, &normal, orientations)?
+                } else {
+                    analysis::uniform_rotations(orientations, seed)?
+                };
                 analysis::orientation_fractions(model, solver, &centres, &rotations, &IkOptions::default())
             })
             .py()?;

@@ -169,3 +169,42 @@ fn numeric_ik_agrees_with_the_closed_form() {
         );
     }
 }
+
+/// The planar 3R's dexterous workspace (Craig §4.3, course §10): p is dexterous when the wrist
+/// reaches the whole circle of radius l₃ around it inside the 2R annulus [d, l₁ + l₂],
+/// d = |l₁ − l₂|, i.e. |p| ≤ l₁ + l₂ − l₃ and (|p| ≥ l₃ + d or |p| ≤ l₃ − d): a disc, an
+/// annulus, both, or nothing, as the lengths dictate.
+#[test]
+fn the_planar_3r_dexterous_workspace_is_what_the_lengths_dictate() {
+    use jointspace::analysis::in_plane_rotations;
+    for (l1, l2, l3) in [
+        (1.0, 0.8, 0.3),
+        (1.0, 0.8, 0.9),
+        (1.0, 1.0, 0.5),
+        (0.5, 1.0, 0.2),
+        (1.0, 0.3, 0.4),
+    ] {
+        let arm = jointspace::model::zoo::planar_3r(l1, l2, l3).unwrap();
+        let solver = IkSolver::new(&arm);
+        let rotations =
+            in_plane_rotations(&nalgebra::Rotation3::identity(), &nalgebra::Vector3::z(), 36).unwrap();
+        let radii: Vec<f64> = (0..=100).map(|k| 0.0201 * k as f64).collect();
+        let points: Vec<[f64; 3]> = radii.iter().map(|r| [r * 0.6, r * 0.8, 0.0]).collect();
+        let f = orientation_fractions(&arm, &solver, &points, &rotations, &IkOptions::default()).unwrap();
+        let d = (l1 - l2).abs();
+        let mut dexterous_count = 0;
+        for (r, fraction) in radii.iter().zip(&f) {
+            let margin = 0.05; // 36 orientations: a short unreachable arc can fall between two
+            let inside = *r <= l1 + l2 - l3 - margin && (*r >= l3 + d + margin || *r <= l3 - d - margin);
+            let outside = *r > l1 + l2 - l3 + margin || (*r < l3 + d - margin && *r > l3 - d + margin);
+            if inside {
+                assert_eq!(*fraction, 1.0, "({l1}, {l2}, {l3}), r = {r}");
+                dexterous_count += 1;
+            } else if outside {
+                assert!(*fraction < 1.0, "({l1}, {l2}, {l3}), r = {r}: {fraction}");
+            }
+        }
+        let empty = l3 - d <= 0.0 && l3 + d > l1 + l2 - l3;
+        assert_eq!(dexterous_count == 0, empty, "({l1}, {l2}, {l3})");
+    }
+}

@@ -154,20 +154,29 @@ fn volume_converges_with_samples() {
     assert!(error(0) > 0.5 && error(10) < error(0) && error(19) < error(10) && error(19) < 0.02);
 }
 
-/// The Poisson-bootstrap standard error against the spread of 12 seeds (50 k samples, 3 cm
-/// cells, about 7 hits per cell): the ratio of the two within [0.6, 1.6].
+/// The Chao1 standard error against the spread of 12 seeds, from sparse (a few hits per cell)
+/// to dense sampling: the ratio of the two within [0.6, 1.6], and never zero.
 #[test]
 fn standard_error_matches_seed_spread() {
     let arm = zoo::planar_2r(1.0, 0.5).unwrap();
-    let runs: Vec<Workspace> = (0..12).map(|seed| run(&arm, 50_000, 0.03, 100 + seed)).collect();
-    let volumes: Vec<f64> = runs.iter().map(|w| w.reachable_volume()).collect();
-    let mean = volumes.iter().sum::<f64>() / 12.0;
-    let spread = (volumes.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 11.0).sqrt();
-    let se = runs.iter().map(|w| w.volume_standard_error()).sum::<f64>() / 12.0;
-    assert!(
-        spread > 0.0 && (0.6..1.6).contains(&(se / spread)),
-        "SE {se}, spread {spread}"
-    );
+    for (samples, voxel) in [(50_000, 0.03), (5_000, 0.05), (200_000, 0.01)] {
+        let runs: Vec<Workspace> = (0..12)
+            .map(|seed| run(&arm, samples, voxel, 100 + seed))
+            .collect();
+        let volumes: Vec<f64> = runs.iter().map(|w| w.reachable_volume()).collect();
+        let mean = volumes.iter().sum::<f64>() / 12.0;
+        let spread = (volumes.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / 11.0).sqrt();
+        let se = runs.iter().map(|w| w.volume_standard_error()).sum::<f64>() / 12.0;
+        eprintln!(
+            "{samples} samples, {voxel} m: SE {se:.3e}, spread {spread:.3e}, ratio {:.2}",
+            se / spread
+        );
+        assert!(runs.iter().all(|w| w.volume_standard_error() > 0.0));
+        assert!(
+            spread > 0.0 && (0.6..1.6).contains(&(se / spread)),
+            "{samples} samples, {voxel} m: SE {se}, spread {spread}"
+        );
+    }
 }
 
 /// One seed gives one result whatever the number of threads; another seed another.

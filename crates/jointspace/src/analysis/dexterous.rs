@@ -2,7 +2,7 @@
 //! every orientation, measured here as the fraction of a near-uniform set of orientations that
 //! inverse kinematics reaches at each given position.
 
-use nalgebra::{Quaternion, Rotation3, Translation3, UnitQuaternion};
+use nalgebra::{Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
@@ -56,6 +56,40 @@ pub fn uniform_rotations(count: usize, seed: u64) -> Result<Vec<Rotation3<f64>>>
             );
             UnitQuaternion::from_quaternion(q).to_rotation_matrix()
         })
+        .collect())
+}
+
+/// `count` tool orientations of a planar arm: `reference` turned about the plane's `normal`
+/// (world, any length > 0) by 2πk/count, k = 0..count — the in-plane orientations a planar
+/// arm's dexterous workspace asks for (WS₂ of a planar arm is about φ only).
+///
+/// Errors: `count` = 0, a zero or non-finite normal.
+///
+/// ```
+/// use jointspace::analysis::in_plane_rotations;
+/// use nalgebra::{Rotation3, Vector3};
+/// let r = in_plane_rotations(&Rotation3::identity(), &Vector3::z(), 4).unwrap();
+/// assert!((r[1] * Vector3::x() - Vector3::y()).norm() < 1e-15); // a quarter turn
+/// ```
+pub fn in_plane_rotations(
+    reference: &Rotation3<f64>,
+    normal: &Vector3<f64>,
+    count: usize,
+) -> Result<Vec<Rotation3<f64>>> {
+    if count == 0 {
+        return Err(Error::invalid_argument("count", "need at least one orientation"));
+    }
+    let length = normal.norm();
+    if !(length.is_finite() && length > 0.0) {
+        return Err(Error::invalid_argument(
+            "normal",
+            "the plane's normal must be finite and non-zero",
+        ));
+    }
+    let axis = nalgebra::Unit::new_unchecked(normal / length);
+    let tau = std::f64::consts::TAU;
+    Ok((0..count)
+        .map(|k| Rotation3::from_axis_angle(&axis, tau * k as f64 / count as f64) * reference)
         .collect())
 }
 

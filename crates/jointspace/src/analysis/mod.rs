@@ -25,7 +25,7 @@ mod sampling;
 pub mod singularity;
 pub mod workspace;
 
-pub use dexterous::{dexterous_volume, orientation_fractions, uniform_rotations};
+pub use dexterous::{dexterous_volume, in_plane_rotations, orientation_fractions, uniform_rotations};
 pub use grid::{Slice, VoxelGrid};
 pub use indices::{LengthSum, length_sum, structural_length_index, structural_length_index_planar};
 pub use isotropy::{Isotropic, IsotropyOptions, isotropic_configuration};

@@ -267,30 +267,31 @@ impl Workspace {
     }
 
     /// The statistical standard error of [`Workspace::reachable_volume`], m³ (m²):
-    /// SE² = v² max(0, f₁ − f₂ + f₃ − …), v the voxel volume and f_j the number of voxels hit
+    /// SE² = v² f₁ (f₁ − 1) / (2 (f₂ + 1)), v the voxel volume and f_j the number of voxels hit
     /// exactly j times.
     ///
     /// If voxel k's count is Poisson with mean λₖ, it is occupied with probability 1 − e^{−λₖ},
-    /// so the occupied count has variance Σₖ e^{−λₖ} (1 − e^{−λₖ}); Σ_j (−1)^{j+1} f_j is an
-    /// unbiased estimate of exactly that sum (E f_j = Σₖ e^{−λₖ} λₖʲ / j!; it is also the
-    /// Good–Toulmin estimate of the voxels another run as long would add). The plug-in
-    /// Σ e^{−c} (1 − e^{−c}) (the Poisson bootstrap) overestimates it where counts are a few
-    /// (E e^{−c} = e^{−0.63 λ} ≫ e^{−λ}): twice the seed-to-seed spread in the tests.
+    /// and the occupied count has variance Σₖ e^{−λₖ} (1 − e^{−λₖ}) ≈ the expected number of
+    /// reachable voxels a run of this length misses — the "unseen species" of the sample. The
+    /// bias-corrected Chao1 estimate f₁ (f₁ − 1) / (2 (f₂ + 1)) (Chao 1984) estimates that
+    /// number from the rarely hit voxels, is never negative and, unlike the exact alternating
+    /// series f₁ − f₂ + f₃ − … (unbiased, but every well-hit voxel adds ±1 of noise), is stable.
     ///
     /// It measures the seed-to-seed spread of the volume. It does not include the
     /// discretisation bias (boundary voxels count whole), nor the voxels so rarely reached
-    /// that no run finds them; with fixed N the true spread is slightly smaller (multinomial).
+    /// that no run finds them.
     pub fn volume_standard_error(&self) -> f64 {
-        let alternating: i64 = self
-            .hits
-            .iter()
-            .map(|&c| match c {
-                0 => 0,
-                c if c % 2 == 1 => 1,
-                _ => -1,
-            })
-            .sum();
-        self.grid.cell_measure() * (alternating.max(0) as f64).sqrt()
+        let (mut once, mut twice) = (0u64, 0u64);
+        for &c in &self.hits {
+            match c {
+                1 => once += 1,
+                2 => twice += 1,
+                _ => {}
+            }
+        }
+        let (f1, f2) = (once as f64, twice as f64);
+        let unseen = f1 * (f1 - 1.0).max(0.0) / (2.0 * (f2 + 1.0));
+        self.grid.cell_measure() * unseen.sqrt()
     }
 
     /// The volume (m³, m² planar) seen after the first m samples of this run, at 20 sample
