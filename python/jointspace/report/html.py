@@ -239,7 +239,8 @@ def page(data: ReportData, images: dict[str, str | None]) -> str:
             images["dexterity"],
             "manipulability and condition maps",
             "Mean manipulability and mean inverse "
-            "condition number of the position Jacobian per voxel in the main cross-section (blank: no samples).",
+            "condition number of the position Jacobian per voxel in the main cross-section "
+            "(blank: no samples).",
             "",
         )
     }
