@@ -10,6 +10,19 @@ python=${PYTHON:-python3}
 if [ ! -x .venv/bin/python ]; then
   "$python" -m venv --system-site-packages .venv
 fi
+# The browser tests (tests/test_report.py) drive Debian's chromium through Playwright, which
+# cannot download its own browsers here.
+if [ ! -x /usr/bin/chromium ]; then
+  if command -v apt-get >/dev/null 2>&1; then
+    sudo=""
+    if [ "$(id -u)" -ne 0 ]; then
+      sudo="sudo"
+    fi
+    $sudo apt-get update && $sudo apt-get install -y chromium
+  else
+    echo "apt-get is unavailable: not installing chromium (the browser tests skip locally, fail under CI)" >&2
+  fi
+fi
 .venv/bin/python -m pip install -q --upgrade pip
 .venv/bin/python -m pip install -q -e '.[test]'
 

@@ -97,7 +97,9 @@ def test_report_is_self_contained(built):
 
 def test_report_in_chromium(built, tmp_path):
     robot, _, path = built
-    if not CHROMIUM.exists() and not PEERS_REQUIRED and not os.environ.get("CI"):
+    if not CHROMIUM.exists():
+        if PEERS_REQUIRED or os.environ.get("CI"):
+            pytest.fail(f"{CHROMIUM} is missing and CI is set: apt-get install chromium", pytrace=False)
         pytest.skip(f"{CHROMIUM} is missing (apt-get install chromium); CI is unset")
     sync_api = peer("playwright.sync_api")
     errors: list[str] = []

@@ -88,12 +88,12 @@ def _plane(section: Slice, planar: bool) -> str:
 def sections(data: ReportData) -> Any:
     """The workspace's voxel hit counts in cross-sections (one for a planar arm, three else)."""
     n = len(data.sections)
-    fig = _figure(4.0 * n + 0.8, 4.3)
+    fig = _figure(3.7 * n + 0.4, 3.6) if n > 1 else _figure(5.6, 4.6)
     for k, section in enumerate(data.sections):
         ax = fig.add_subplot(1, n, k + 1)
         hits = np.where(section.image > 0, section.image, np.nan)
         shown = Slice(hits, section.extent, section.axis, section.value, section.u, section.v)
-        _image(ax, fig, shown, "hits per voxel", "viridis")
+        _image(ax, fig, shown, "hits", "viridis")
         ax.set_title(f"section at {_plane(section, data.summary.planar)}", fontsize=10)
     fig.suptitle(
         f"Reachable workspace: {data.summary.samples} joint samples, voxel {data.summary.voxel:.3f} m "
@@ -131,9 +131,10 @@ def dexterity(data: ReportData) -> Any:
     """Mean manipulability and mean inverse condition number over the main cross-section."""
     fig = _figure(9.2, 4.3)
     planar = data.summary.planar
+    w_unit = "m²" if planar else "m³"
     for k, (section, label, title) in enumerate(
         (
-            (data.manipulability, "mean manipulability w (m, m²…)", "manipulability"),
+            (data.manipulability, f"mean manipulability w ({w_unit})", "manipulability"),
             (data.inverse_condition, "mean 1/κ (0 singular … 1 isotropic)", "inverse condition number"),
         )
     ):

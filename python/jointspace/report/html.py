@@ -69,7 +69,7 @@ def _summary_rows(data: ReportData) -> list[tuple[str, str, str, str]]:
             "length_sum_table",
             "L of the DH table (m)",
             fmt(s.length_sum_table),
-            "Σ (|a| + |d|), without the tool",
+            "Σ (a_{i−1} + d_i) over the modified DH table",
         ),
         (
             "structural_length_index",
@@ -138,16 +138,20 @@ def dh_section(table: Any, convention: str) -> str:
     return f"<h3>{convention.capitalize()} DH</h3><pre>{_e(table.text.rstrip())}</pre>"
 
 
+def _limit(value: float, unit: str) -> str:
+    return "none" if math.isinf(value) else f"{fmt(value, 4)} {unit}"
+
+
 def limits_table(data: ReportData) -> str:
     rows = []
     for j, (name, kind) in enumerate(zip(data.joint_names, data.joint_kinds, strict=True)):
         lo, hi = data.qlim[j]
         if kind == "revolute":
             lim = f"[{fmt(np.degrees(lo), 5)}, {fmt(np.degrees(hi), 5)}] deg"
-            vel, eff = f"{fmt(data.velocity_limits[j], 4)} rad/s", f"{fmt(data.effort_limits[j], 4)} N·m"
+            vel, eff = _limit(data.velocity_limits[j], "rad/s"), _limit(data.effort_limits[j], "N·m")
         else:
             lim = f"[{fmt(lo, 5)}, {fmt(hi, 5)}] m"
-            vel, eff = f"{fmt(data.velocity_limits[j], 4)} m/s", f"{fmt(data.effort_limits[j], 4)} N"
+            vel, eff = _limit(data.velocity_limits[j], "m/s"), _limit(data.effort_limits[j], "N")
         rows.append([str(j + 1), _e(name), kind, lim, vel, eff])
     return _table(["joint", "name", "kind", "position limits", "velocity limit", "effort limit"], rows, 3)
 
@@ -279,7 +283,8 @@ def page(data: ReportData, images: dict[str, str | None]) -> str:
             images["trajectory"],
             "trajectory torques",
             f"Quintic move in {fmt(traj['tf'], 3)} s from q = [{qa}] to "
-            f"q = [{qb}] (rad / m); torques from inverse dynamics with gravity. Dotted lines: effort limits.",
+            f"q = [{qb}] (rad / m); torques from inverse dynamics with gravity."
+            + (" Dotted lines: effort limits." if s.has_effort_limits else ""),
             "",
         )
     }
