@@ -76,7 +76,7 @@ def test_report_numbers_are_the_apis(built):
     for key, value in expected.items():
         assert getattr(s, key) == pytest.approx(value, rel=1e-12), key
     assert s.ik_family == robot.ik_family
-    assert s.planar == (robot.name == "planar2r" or robot.n == 2)
+    assert s.planar == (robot.name == "planar2r")
     # neither zoo model has effort limits: the payload is unbounded and the page says so
     assert math.isinf(s.peak_payload) and not s.has_effort_limits
 
@@ -149,7 +149,10 @@ def test_cli_report_urdf(tmp_path):
     urdf.write_text(RR_URDF)
     out = tmp_path / "rr.html"
     assert main(["report", str(urdf), "-o", str(out), "--samples", "1000", "--quiet"]) == 0
-    assert out.exists()
+    text = out.read_text(encoding="utf-8")
+    assert "No closed-form inverse kinematics" in text  # an RR arm with crossed axes
+    assert 'alt="payload capacity histogram"' in text  # it has effort limits
+    assert 'alt="IK solution counts"' not in text
 
 
 def test_cli_report_bad_robot(capsys):

@@ -210,11 +210,8 @@ def gather(
         poses = robot.fk(configurations(robot, ik_samples, seed + 1))
         ik_counts = np.array([len(robot.ik_all(T).q) for T in poses], dtype=int)
     else:
-        notes.append(
-            "No closed-form inverse kinematics for this arm"
-            + (f" ({robot.ik_family_reason})" if robot.ik_family_reason else "")
-            + ", so no solution counts."
-        )
+        reason = robot.ik_family_reason or "no closed form is known for this arm"
+        notes.append(f"No closed-form inverse kinematics: {reason}. No IK solution counts.")
 
     step(5)
     qa, qb = _demo_ends(robot)

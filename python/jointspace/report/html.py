@@ -87,7 +87,10 @@ def _summary_rows(data: ReportData) -> list[tuple[str, str, str, str]]:
             "volume_error",
             f"Standard error of the volume ({unit})",
             fmt(s.volume_error),
-            f"± {fmt(s.volume_error, 3)} {unit}",
+            f"± {fmt(s.volume_error, 3)} {unit}"
+            + (
+                " (Workspace.volume_error gave exactly 0 at this sample count)" if s.volume_error == 0 else ""
+            ),
         ),
         (
             "dexterous_volume_full",
