@@ -132,3 +132,13 @@ def test_a_bad_scenario_says_what_is_wrong(tmp_path, capsys) -> None:
     bad.write_text('[robot]\ndh = [{ a = 1, alpha = 0, d = 0, theta = 0 }]\n[sweep]\nmetrics = ["beauty"]\n')
     assert main(["sweep", str(bad)]) == 2
     assert "unknown metric" in capsys.readouterr().err
+
+
+def test_a_sweep_reports_its_progress_up_to_every_design(cluster) -> None:
+    _, client = cluster
+    for scheduler in (None, client):
+        seen: list[tuple[int, int]] = []
+        design.sweep(
+            two_link, GRID, ["reach"], scheduler=scheduler, progress=lambda d, t: seen.append((d, t))
+        )
+        assert seen[-1] == (9, 9) and [d for d, _ in seen] == sorted(d for d, _ in seen)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Sequence
+from typing import TextIO
 
 import numpy as np
 
@@ -75,3 +76,30 @@ def format_matrix(m: np.ndarray, indent: str = "  ", precision: int = 4) -> str:
     return "\n".join(
         indent + " ".join(f"{v:{width}.{precision}f}" for v in row) for row in np.atleast_2d(clean)
     )
+
+
+class ProgressLine:
+    """A one-line text progress display on a terminal ("[3/6] manipulability maps ..."),
+    silent when ``enabled`` is false."""
+
+    def __init__(self, stream: TextIO, enabled: bool) -> None:
+        self.stream = stream
+        self.enabled = enabled
+        self.width = 0
+
+    def __call__(self, k: int, steps: int, what: str) -> None:
+        self.show(f"[{k}/{steps}] {what} ...")
+
+    def show(self, text: str) -> None:
+        if not self.enabled:
+            return
+        pad = max(self.width - len(text), 0)
+        self.stream.write("\r" + text + " " * pad)
+        self.stream.flush()
+        self.width = len(text)
+
+    def done(self) -> None:
+        if self.enabled and self.width:
+            self.stream.write("\r" + " " * self.width + "\r")
+            self.stream.flush()
+            self.width = 0

@@ -6,9 +6,8 @@ from __future__ import annotations
 
 import argparse
 import sys
-from typing import TextIO
 
-from .common import load_robot
+from .common import ProgressLine, load_robot
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -31,33 +30,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--seed", type=int, default=0, help="the random seed (default: %(default)s)")
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     parser.set_defaults(handler=run)
-
-
-class ProgressLine:
-    """A one-line text progress display on a terminal ("[3/6] manipulability maps ..."),
-    silent when ``enabled`` is false."""
-
-    def __init__(self, stream: TextIO, enabled: bool) -> None:
-        self.stream = stream
-        self.enabled = enabled
-        self.width = 0
-
-    def __call__(self, k: int, steps: int, what: str) -> None:
-        self.show(f"[{k}/{steps}] {what} ...")
-
-    def show(self, text: str) -> None:
-        if not self.enabled:
-            return
-        pad = max(self.width - len(text), 0)
-        self.stream.write("\r" + text + " " * pad)
-        self.stream.flush()
-        self.width = len(text)
-
-    def done(self) -> None:
-        if self.enabled and self.width:
-            self.stream.write("\r" + " " * self.width + "\r")
-            self.stream.flush()
-            self.width = 0
 
 
 def run(args: argparse.Namespace) -> int:

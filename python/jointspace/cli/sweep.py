@@ -23,6 +23,7 @@ The scenario::
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +32,7 @@ import tomllib
 from .. import design
 from ..design.template import DhTemplate
 from ..exceptions import JointspaceError
+from .common import ProgressLine
 
 SWEEP_KEYS = {"metrics", "rank_by", "maximize", "samples", "seed"}
 
@@ -48,6 +50,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--scheduler", help="a Dask scheduler address (tcp://host:8786); default: this machine"
     )
     parser.add_argument("--csv", help="also write the table to this CSV file")
+    parser.add_argument("--quiet", action="store_true", help="no progress line")
     parser.set_defaults(handler=run)
 
 
@@ -80,10 +83,19 @@ def load_scenario(path: str | Path) -> tuple[DhTemplate, dict[str, list[Any]], d
 
 def run(args: argparse.Namespace) -> int:
     template, grid, options = load_scenario(args.scenario)
+    line = ProgressLine(sys.stdout, enabled=not args.quiet and sys.stdout.isatty())
     try:
-        result = design.sweep(template, grid, scheduler=args.scheduler, **options)
+        result = design.sweep(
+            template,
+            grid,
+            scheduler=args.scheduler,
+            progress=lambda done, total: line.show(f"[{done}/{total}] designs scored ..."),
+            **options,
+        )
     except (KeyError, ValueError, TypeError) as error:
         raise JointspaceError(f"{args.scenario}: {error}") from None
+    finally:
+        line.done()
     where = f"the Dask cluster at {args.scheduler}" if args.scheduler else "this machine"
     done = f"in {result.chunks} tasks, {result.seconds:.2f} s"
     print(f"{len(result)} designs of {template.name} on {where} {done}")

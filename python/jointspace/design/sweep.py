@@ -13,6 +13,7 @@ from __future__ import annotations
 import itertools
 import math
 import os
+import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
@@ -108,6 +109,45 @@ def _chunks(items: list[Any], size: int) -> list[list[Any]]:
     return [items[k : k + size] for k in range(0, len(items), size)]
 
 
+class _Progress:
+    """Counts finished designs and tells ``callback(done, total)``, from any thread."""
+
+    def __init__(self, callback: Callable[[int, int], None] | None, total: int) -> None:
+        self.callback, self.total, self.done = callback, total, 0
+        self.lock = threading.Lock()
+
+    def add(self, n: int) -> None:
+        if self.callback is None:
+            return
+        with self.lock:
+            self.done += n
+            self.callback(self.done, self.total)
+
+
+def _counter(report: _Progress, n: int) -> Callable[[Any], None]:
+    """A future's done-callback adding its chunk's ``n`` designs to ``report``."""
+    return lambda _future: report.add(n)
+
+
+def _run_on(
+    client: Any,
+    make_robot: Callable[..., Any],
+    pieces: list[list[dict[str, Any]]],
+    functions: list[Metric],
+    samples: int,
+    seed: int,
+    report: _Progress,
+) -> list[Any]:
+    """The chunks' scores from the cluster, in chunk order."""
+    from distributed import as_completed
+
+    futures = [client.submit(_evaluate, make_robot, p, functions, samples, seed, pure=False) for p in pieces]
+    sizes = {f.key: len(p) for f, p in zip(futures, pieces, strict=True)}
+    for future in as_completed(futures):
+        report.add(sizes[future.key])
+    return client.gather(futures)
+
+
 def _gather_on(scheduler: Any, tasks: Callable[[Any], list[Any]]) -> list[Any]:
     """``tasks(client)`` on a ``distributed.Client``: the one given, or one connected to the
     scheduler address for this call only."""
@@ -130,6 +170,7 @@ def sweep(
     seed: int = 0,
     scheduler: Any = None,
     task_seconds: float = 0.1,
+    progress: Callable[[int, int], None] | None = None,
 ) -> SweepResult:
     """Scores ``make_robot(**params)`` for every design of ``grid`` by ``metrics`` (names from
     ``jointspace.design.METRICS`` or functions ``f(robot, samples, seed) -> float``) and marks
@@ -139,7 +180,8 @@ def sweep(
     ``scheduler``: None runs on this machine's cores (threads: the Rust calls release the
     GIL); a Dask scheduler address (``"tcp://host:8786"``) or a ``distributed.Client`` runs on
     that cluster, in tasks of about ``task_seconds`` each (timed on the first design, here),
-    retried by Dask if a worker dies. The result is the same either way.
+    retried by Dask if a worker dies. The result is the same either way. ``progress``: called
+    as ``progress(done, total)`` (designs) as the work comes back.
     """
     start = time.perf_counter()
     named = [resolve(m) for m in metrics]
@@ -157,29 +199,22 @@ def sweep(
     first = _evaluate(make_robot, designs[:1], functions, samples, seed)
     per_design = max(time.perf_counter() - first_start, 1e-6)
     rest = designs[1:]
+    report = _Progress(progress, len(designs))
+    report.add(1)
     if scheduler is None:
         workers = os.cpu_count() or 1
         size = max(1, math.ceil(len(rest) / (4 * workers))) if rest else 1
         pieces = _chunks(rest, size)
         with ThreadPoolExecutor(max_workers=workers) as pool:
-            parts = list(pool.map(lambda c: _evaluate(make_robot, c, functions, samples, seed), pieces))
+            futures = [pool.submit(_evaluate, make_robot, c, functions, samples, seed) for c in pieces]
+            for future, piece in zip(futures, pieces, strict=True):
+                future.add_done_callback(_counter(report, len(piece)))
+            parts = [f.result() for f in futures]
     else:
         size = max(1, math.ceil(task_seconds / per_design))
         pieces = _chunks(rest, size)
-        k = len(pieces)
         parts = _gather_on(
-            scheduler,
-            lambda client: client.gather(
-                client.map(
-                    _evaluate,
-                    [make_robot] * k,
-                    pieces,
-                    [functions] * k,
-                    [samples] * k,
-                    [seed] * k,
-                    pure=False,
-                )
-            ),
+            scheduler, lambda client: _run_on(client, make_robot, pieces, functions, samples, seed, report)
         )
     rows = first + [row for part in parts for row in part]
     scores = {name: np.array([row[k] for row in rows]) for k, name in enumerate(names)}
