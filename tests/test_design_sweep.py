@@ -139,6 +139,6 @@ def test_a_sweep_reports_its_progress_up_to_every_design(cluster) -> None:
     for scheduler in (None, client):
         seen: list[tuple[int, int]] = []
         design.sweep(
-            two_link, GRID, ["reach"], scheduler=scheduler, progress=lambda d, t: seen.append((d, t))
+            two_link, GRID, ["reach"], scheduler=scheduler, progress=lambda d, t, s=seen: s.append((d, t))
         )
         assert seen[-1] == (9, 9) and [d for d, _ in seen] == sorted(d for d, _ in seen)
