@@ -1,0 +1,28 @@
+"""A 3-D view of a robot in the browser: three.js page, teach pendant, IK target gizmo.
+
+``show(robot, q)`` starts a local server (127.0.0.1, a free port) whose JSON API calls the
+core, opens the page in a browser and returns the :class:`ViewServer` (``.url``,
+``.close()``). The command line has ``jointspace view ROBOT|URDF``.
+
+The arm is drawn as link cylinders between consecutive frame origins and joint discs along
+the joint axes; URDF meshes are a later step.
+"""
+
+from __future__ import annotations
+
+import webbrowser
+from typing import Any
+
+from .server import ViewServer
+
+__all__ = ["ViewServer", "show"]
+
+
+def show(robot: Any, q: Any = None, port: int = 0, open_browser: bool = True) -> ViewServer:
+    """Serves the viewer for ``robot`` (at ``q``, default zeros) from a background thread and
+    opens it in the default browser unless ``open_browser`` is false; returns the server
+    (``.url``, ``.close()``)."""
+    server = ViewServer(robot, q, port=port)
+    if open_browser:
+        webbrowser.open(server.url)
+    return server
