@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from ..exceptions import JointspaceError
 
 #: Subcommand modules, in the order ``--help`` lists them.
-COMMANDS = ["models", "kinematics", "ik", "trajectory", "simulate", "sweep", "demo"]
+COMMANDS = ["models", "kinematics", "ik", "trajectory", "simulate", "sweep", "demo", "view"]
 
 
 def build_parser() -> argparse.ArgumentParser:

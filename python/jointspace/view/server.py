@@ -219,7 +219,9 @@ class ViewServer:
 
     def start(self) -> ViewServer:
         if self._thread is None:
-            self._thread = threading.Thread(target=self.httpd.serve_forever, name="jointspace-view", daemon=True)
+            self._thread = threading.Thread(
+                target=self.httpd.serve_forever, name="jointspace-view", daemon=True
+            )
             self._thread.start()
         return self
 

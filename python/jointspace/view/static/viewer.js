@@ -313,6 +313,7 @@ window.jointspace = {
   setJoints,                                  // q (rad / m) -> Promise of the tool pose
   getToolPose: () => state.T,                 // 4x4 nested array, as the core computed it
   getJoints: () => state.q,
+  settled: () => fkChain.then(() => state.T), // the tool pose once every pending /api/fk is in
   getManipulability: () => state.manipulability,
   setTarget: (T) => { placeTarget(T); return solveFor(T); }, // -> Promise of the IK result
   solutions: () => (state.ik ? state.ik.solutions.map((s) => s.q) : []),
