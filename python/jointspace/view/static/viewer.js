@@ -82,7 +82,7 @@ function buildArm(robot, frames) {
   scale = Math.max(reach, 0.2);
   const n = robot.n;
   links = [];
-  for (let i = 0; i < frames.length; i++) { // frames 0..n, and n -> tool
+  for (let i = 0; i < 2 * n + 1; i++) { // two pieces per link (see drawArm), and n -> tool
     const mesh = new THREE.Mesh(unitCylinder, linkMaterial);
     links.push(mesh);
     arm.add(mesh);
@@ -105,8 +105,13 @@ function buildArm(robot, frames) {
   const grid = new THREE.GridHelper(Math.ceil(2.4 * scale * 10) / 10, 24, 0x555a63, 0x3a3f47);
   grid.rotation.x = Math.PI / 2; // the XY plane (z up)
   scene.add(grid);
-  camera.position.set(1.6 * scale, -1.9 * scale, 1.2 * scale);
-  orbit.target.set(0, 0, 0.3 * scale);
+  // Look at the middle of the frame origins and the tool, from the front right, a little above.
+  const box = new THREE.Box3();
+  frames.forEach((F) => box.expandByPoint(origin(F)));
+  box.expandByPoint(origin(robot.T));
+  const centre = box.getCenter(new THREE.Vector3());
+  orbit.target.copy(centre);
+  camera.position.copy(centre).add(new THREE.Vector3(1.05, -1.25, 0.7).multiplyScalar(scale));
   orbit.update();
   gizmo.size = 0.8;
   targetMarker.scale.setScalar(0.04 * scale);
@@ -115,8 +120,20 @@ function buildArm(robot, frames) {
 function drawArm(frames, T) {
   const n = state.robot.n;
   const r = 0.025 * scale;
-  for (let i = 0; i < n; i++) placeCylinder(links[i], origin(frames[i]), origin(frames[i + 1]), r);
-  placeCylinder(links[n], origin(frames[n]), origin(T), 0.6 * r);
+  // Link i joins frame origins i and i+1 in two straight pieces meeting on a joint axis: in
+  // standard DH first d along z_i then a along x_{i+1}; in modified DH (and URDF) first a along
+  // x_i then d along z_{i+1}. (Drawing only: the elbow point is the projection on that axis.)
+  const standard = state.robot.joint_frames[0] === 0;
+  for (let i = 0; i < n; i++) {
+    const a = origin(frames[i]), b = origin(frames[i + 1]);
+    const d = new THREE.Vector3().subVectors(b, a);
+    const elbow = standard
+      ? a.clone().addScaledVector(zAxis(frames[i]), d.dot(zAxis(frames[i])))
+      : b.clone().addScaledVector(zAxis(frames[i + 1]), -d.dot(zAxis(frames[i + 1])));
+    placeCylinder(links[2 * i], a, elbow, r);
+    placeCylinder(links[2 * i + 1], elbow, b, r);
+  }
+  placeCylinder(links[2 * n], origin(frames[n]), origin(T), 0.6 * r);
   for (let j = 0; j < n; j++) {
     const F = frames[state.robot.joint_frames[j]];
     const p = origin(F), z = zAxis(F);
@@ -166,6 +183,9 @@ function buildPendant(robot) {
 function showPendant() {
   state.q.forEach((v, j) => {
     sliders[j].value = toDisplay(j, v);
+    const [lo, hi] = state.robot.qlim[j];
+    outputs[j].className = (lo !== null && v < lo) || (hi !== null && v > hi) ? "error" : "";
+    outputs[j].title = outputs[j].className ? "outside the joint limits" : "";
     outputs[j].textContent = revolute(j) ? `${toDisplay(j, v).toFixed(2)}°` : `${toDisplay(j, v).toFixed(1)} mm`;
   });
   const rows = state.T.map((row) => `<tr>${row.map((v) => `<td>${(Math.abs(v) < 5e-13 ? 0 : v).toFixed(4)}</td>`).join("")}</tr>`);
