@@ -152,6 +152,26 @@ def test_buttons_step_through_the_solutions(page, puma):
     np.testing.assert_allclose(page.js("() => window.jointspace.getToolPose()"), T, atol=1e-9)
 
 
+def test_dragging_the_gizmo_solves_for_its_pose(page, puma):
+    T0 = np.array(page.js("() => window.jointspace.getToolPose()"))
+    x, y = page.js("p => window.jointspace.screenOf(p)", T0[:3, 3].tolist())
+    mouse = page.page.mouse
+    mouse.move(x, y)  # the gizmo's centre handle moves the target in the view plane
+    mouse.down()
+    for step in range(1, 6):
+        mouse.move(x - 6 * step, y + 4 * step)
+    mouse.up()
+    page.page.wait_for_function("() => window.jointspace.ikResult() !== null")
+    page.page.wait_for_timeout(300)  # the request sent on release is the last one
+    result = page.js("() => window.jointspace.ikResult()")
+    target = np.array(page.js("() => window.jointspace.getTarget()"))
+    assert np.abs(target[:3, 3] - T0[:3, 3]).max() > 1e-3, "the drag did not move the target"
+    np.testing.assert_allclose(target[:3, :3], T0[:3, :3], atol=1e-9)  # a translation only
+    assert result["solutions"], result["message"]
+    for solution in result["solutions"]:
+        np.testing.assert_allclose(puma.fk(np.array(solution["q"])), target, atol=1e-9)
+
+
 def test_an_unreachable_target_shows_the_message(page, puma):
     T = np.eye(4)
     T[:3, 3] = [5.0, 0.0, 0.0]

@@ -339,6 +339,13 @@ window.jointspace = {
   solutions: () => (state.ik ? state.ik.solutions.map((s) => s.q) : []),
   ikResult: () => state.ik,
   selectSolution: (i) => { state.solutionIndex = i; showSolution(); return state.T; },
+  getTarget: () => targetPose(),              // the gizmo's pose (4x4 nested array)
+  // Page pixel coordinates of a world point (for tests that drag the gizmo with the mouse).
+  screenOf: (p) => {
+    const v = new THREE.Vector3(...p).project(camera);
+    const r = renderer.domElement.getBoundingClientRect();
+    return [r.left + ((v.x + 1) / 2) * r.width, r.top + ((1 - v.y) / 2) * r.height];
+  },
   showFrames: (on) => { framesGroup.visible = on; $("frames-toggle").checked = on; },
 };
 main().catch((error) => { console.error(error); $("robot-info").textContent = `error: ${error.message}`; });
