@@ -207,6 +207,17 @@ def test_the_server_refuses_other_paths(server, path):
     connection.close()
 
 
+def test_a_foreign_host_header_is_refused(server):
+    connection = http.client.HTTPConnection("127.0.0.1", server.port, timeout=5)
+    connection.request("GET", "/api/robot", headers={"Host": f"evil.example:{server.port}"})
+    assert connection.getresponse().status == 403
+    connection.close()
+
+
+def test_jupyter_shows_an_iframe(server):
+    assert f'<iframe src="{server.url}"' in server._repr_html_()
+
+
 def _request(server, method, path, body=None):
     connection = http.client.HTTPConnection("127.0.0.1", server.port, timeout=10)
     connection.request(method, path, body=None if body is None else json.dumps(body))

@@ -2,7 +2,8 @@
 
 ``show(robot, q)`` starts a local server (127.0.0.1, a free port) whose JSON API calls the
 core, opens the page in a browser and returns the :class:`ViewServer` (``.url``,
-``.close()``). The command line has ``jointspace view ROBOT|URDF``.
+``.close()``); in Jupyter the returned server displays inline as an iframe (when the
+browser runs on the kernel's machine). The command line has ``jointspace view ROBOT|URDF``.
 
 The arm is drawn as link cylinders between consecutive frame origins and joint discs along
 the joint axes; URDF meshes are a later step.

@@ -5,7 +5,8 @@ Bound to 127.0.0.1 on a free port (port 0 by default). Every number is computed 
 translates JSON to numpy and back. Python floats go out as their shortest round-tripping
 ``repr``, so the page sees the core's numbers bit for bit.
 
-Routes (anything else is a 404):
+Requests whose ``Host`` header is not ``127.0.0.1:PORT`` or ``localhost:PORT`` get a 403
+(DNS rebinding). Routes (anything else is a 404):
 
 - ``GET /`` and the files under ``static/`` (a fixed table built at start-up, never a path
   joined from the request, so no traversal);
@@ -155,7 +156,17 @@ class _Handler(BaseHTTPRequestHandler):
         # The raw request path, not decoded: "/%2e%2e/x" is simply not in the table.
         return urlsplit(self.path).path
 
+    def _host_allowed(self) -> bool:
+        # Only the page's own origin: a foreign Host header is a DNS-rebinding attempt.
+        port = self.server.server_address[1]
+        if self.headers.get("Host") in {f"127.0.0.1:{port}", f"localhost:{port}"}:
+            return True
+        self._json(HTTPStatus.FORBIDDEN, {"error": "unexpected Host header"})
+        return False
+
     def do_GET(self) -> None:
+        if not self._host_allowed():
+            return
         path = self._path()
         if path == "/api/robot":
             self._json(HTTPStatus.OK, self.server.api.robot_info())
@@ -169,6 +180,8 @@ class _Handler(BaseHTTPRequestHandler):
     do_HEAD = do_GET
 
     def do_POST(self) -> None:
+        if not self._host_allowed():
+            return
         routes = {"/api/fk": self.server.api.fk, "/api/ik": self.server.api.ik}
         route = routes.get(self._path())
         if route is None:
@@ -243,6 +256,10 @@ class ViewServer:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+    def _repr_html_(self) -> str:
+        """Jupyter shows the viewer inline (the browser must reach 127.0.0.1 of the kernel)."""
+        return f'<iframe src="{self.url}" width="100%" height="560" style="border:0"></iframe>'
 
     def __repr__(self) -> str:
         return f"ViewServer({self.robot.name!r}, url={self.url!r})"
