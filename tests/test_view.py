@@ -303,3 +303,24 @@ def test_the_command_serves_a_urdf_until_ctrl_c(tmp_path, browser):
         assert process.wait(timeout=10) == 0
         process.stdout.close()
         process.stderr.close()
+
+
+def test_a_trajectory_plays_back(browser, puma):
+    trajectory = js.trajectory.cubic(np.zeros(6), [0.5, -0.4, 0.3, 0.2, 0.6, -0.5], 1.0).sampled(40)
+    with show(puma, open_browser=False, trajectory=trajectory) as server:
+        page = Page(browser, server.url)
+        assert page.page.locator("#playback").is_visible()
+        for i in (0, 17, len(trajectory.t) - 1):
+            T = page.js("i => window.jointspace.showSample(i)", i)
+            np.testing.assert_allclose(T, puma.fk(trajectory.q[i]), rtol=0, atol=1e-9)
+            assert page.js("() => window.jointspace.getJoints()") == trajectory.q[i].tolist()
+        page.page.locator("#play").click()  # from the start again: the last sample was shown
+        page.page.wait_for_function(
+            f"window.jointspace.playbackIndex() == {len(trajectory.t) - 1}", timeout=10_000
+        )
+        np.testing.assert_allclose(
+            page.js("() => window.jointspace.getToolPose()"), puma.fk(trajectory.q[-1]), atol=1e-9
+        )
+        page.page.screenshot(path="/tmp/view-shot-playback.png")
+        assert page.errors == []
+        page.page.close()

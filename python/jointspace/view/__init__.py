@@ -19,11 +19,15 @@ from .server import ViewServer
 __all__ = ["ViewServer", "show"]
 
 
-def show(robot: Any, q: Any = None, port: int = 0, open_browser: bool = True) -> ViewServer:
+def show(
+    robot: Any, q: Any = None, port: int = 0, open_browser: bool = True, trajectory: Any = None
+) -> ViewServer:
     """Serves the viewer for ``robot`` (at ``q``, default zeros) from a background thread and
     opens it in the default browser unless ``open_browser`` is false; returns the server
-    (``.url``, ``.close()``)."""
-    server = ViewServer(robot, q, port=port)
+    (``.url``, ``.close()``). ``trajectory`` (a sampled trajectory or simulation result with
+    ``.t`` and ``.q``, a ``(t, q)`` pair, or a trajectory, sampled at 200 points) adds a
+    playback bar."""
+    server = ViewServer(robot, q, port=port, trajectory=trajectory)
     if open_browser:
         webbrowser.open(server.url)
     return server

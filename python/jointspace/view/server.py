@@ -12,6 +12,8 @@ Requests whose ``Host`` header is not ``127.0.0.1:PORT`` or ``localhost:PORT`` g
   joined from the request, so no traversal);
 - ``GET /api/robot``: name, n, joint names and kinds, limits, the configuration and its
   geometry (link frames ⁰Tᵢ, tool pose, manipulability);
+- ``GET /api/trajectory``: the trajectory to play back (times, q, and batched tool poses,
+  frames, manipulability), empty without one;
 - ``POST /api/fk {"q": [...]}``: tool pose, link frames, manipulability at q;
 - ``POST /api/ik {"T": 4x4, "q0": [...]}``: every closed-form solution inside the limits
   (``ik_all``), or the numeric ``ik`` result when the robot has no closed form, with a message
@@ -61,12 +63,29 @@ def _finite_or_none(x: float) -> float | None:
     return float(x) if math.isfinite(x) else None
 
 
+def _samples(trajectory: Any, n: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """``(t, q)`` of a trajectory to play back: anything with ``.t`` (k,) and ``.q`` (k, n)
+    (a sampled trajectory, a simulation result), a ``(t, q)`` pair, or a trajectory with
+    ``.sampled(count)`` (sampled at 200 points)."""
+    if trajectory is None:
+        return None
+    if not hasattr(trajectory, "q") and hasattr(trajectory, "sampled"):
+        trajectory = trajectory.sampled(200)
+    t, q = (trajectory.t, trajectory.q) if hasattr(trajectory, "q") else trajectory
+    t = np.asarray(t, dtype=np.float64).ravel()
+    q = np.asarray(q, dtype=np.float64)
+    if q.ndim != 2 or q.shape != (t.size, n):
+        raise ValueError(f"trajectory q has shape {q.shape}, expected ({t.size}, {n}) for its {t.size} times")
+    return t, q
+
+
 class ViewerApi:
     """The JSON API of one robot: each method makes the core calls and returns plain data."""
 
-    def __init__(self, robot: Any, q: Any = None) -> None:
+    def __init__(self, robot: Any, q: Any = None, trajectory: Any = None) -> None:
         self.robot = robot
         self.q = np.zeros(robot.n) if q is None else np.asarray(q, dtype=np.float64).reshape(robot.n)
+        self.trajectory = _samples(trajectory, robot.n)
         # Joint i (1-based) turns about the z axis of frame i in the uniform joint model (modified
         # DH, URDF); in standard DH its axis is z of frame i-1. The disc goes on that frame.
         standard = getattr(robot, "dh_convention", None) == "standard"
@@ -100,7 +119,22 @@ class ViewerApi:
             "qlim": [[_finite_or_none(lo), _finite_or_none(hi)] for lo, hi in qlim],
             "joint_frames": self.joint_frames,
             "ik_family": r.ik_family,
+            "trajectory_samples": 0 if self.trajectory is None else int(self.trajectory[0].size),
             **self.geometry(self.q),
+        }
+
+    def trajectory_info(self) -> dict[str, Any]:
+        """The trajectory's times, joint values and, batched in the core, its tool poses, link
+        frames and manipulability at every sample (empty lists when there is none)."""
+        if self.trajectory is None:
+            return {"t": [], "q": [], "T": [], "frames": [], "manipulability": []}
+        t, q = self.trajectory
+        return {
+            "t": t.tolist(),
+            "q": q.tolist(),
+            "T": self.robot.fk(q).tolist(),
+            "frames": self.robot.fk_all(q).tolist(),
+            "manipulability": np.asarray(self.robot.manipulability(q), dtype=np.float64).tolist(),
         }
 
     def fk(self, body: dict[str, Any]) -> dict[str, Any]:
@@ -171,6 +205,9 @@ class _Handler(BaseHTTPRequestHandler):
         if path == "/api/robot":
             self._json(HTTPStatus.OK, self.server.api.robot_info())
             return
+        if path == "/api/trajectory":
+            self._json(HTTPStatus.OK, self.server.api.trajectory_info())
+            return
         entry = self.server.static.get(path)
         if entry is None:
             self._not_found()
@@ -220,10 +257,16 @@ class ViewServer:
     """
 
     def __init__(
-        self, robot: Any, q: Any = None, port: int = 0, start: bool = True, verbose: bool = False
+        self,
+        robot: Any,
+        q: Any = None,
+        port: int = 0,
+        start: bool = True,
+        verbose: bool = False,
+        trajectory: Any = None,
     ) -> None:
         self.robot = robot
-        self.httpd = ViewerHttpServer(ViewerApi(robot, q), "127.0.0.1", port, verbose)
+        self.httpd = ViewerHttpServer(ViewerApi(robot, q, trajectory), "127.0.0.1", port, verbose)
         self.port = self.httpd.server_address[1]
         self.url = f"http://127.0.0.1:{self.port}/"
         self._thread: threading.Thread | None = None

@@ -303,6 +303,42 @@ function setJoints(q) {
 $("zero").addEventListener("click", () => setJoints(state.q.map(() => 0)));
 $("home").addEventListener("click", () => setJoints(state.robot.q));
 
+// ---- trajectory playback (every sample's geometry comes from one batched core call) --------
+const playback = { data: null, index: 0, playing: false, startWall: 0, startT: 0 };
+function showSample(i) {
+  const d = playback.data;
+  playback.index = Math.max(0, Math.min(d.t.length - 1, i));
+  const k = playback.index;
+  applyGeometry({ q: d.q[k], T: d.T[k], frames: d.frames[k], manipulability: d.manipulability[k] });
+  $("play-slider").value = k;
+  $("play-time").textContent = `t = ${d.t[k].toFixed(3)} s (${k + 1}/${d.t.length})`;
+  return state.T;
+}
+function setPlaying(on) {
+  const d = playback.data;
+  if (on && playback.index >= d.t.length - 1) playback.index = 0;
+  playback.playing = on;
+  playback.startWall = performance.now() / 1000;
+  playback.startT = d.t[playback.index];
+  $("play").textContent = on ? "❚❚ pause" : "▶ play";
+}
+function stepPlayback() {
+  if (!playback.playing) return;
+  const d = playback.data;
+  const t = playback.startT + performance.now() / 1000 - playback.startWall;
+  let k = playback.index;
+  while (k < d.t.length - 1 && d.t[k + 1] <= t) k++;
+  if (k !== playback.index) showSample(k);
+  if (k >= d.t.length - 1) setPlaying(false);
+}
+async function loadPlayback() {
+  playback.data = await api("/api/trajectory");
+  $("playback").hidden = false;
+  $("play-slider").max = playback.data.t.length - 1;
+  $("play-slider").addEventListener("input", (e) => { setPlaying(false); showSample(Number(e.target.value)); });
+  $("play").addEventListener("click", () => setPlaying(!playback.playing));
+}
+
 // ---- render loop -------------------------------------------------------------------------
 function resize() {
   const w = container.clientWidth, h = container.clientHeight;
@@ -311,7 +347,7 @@ function resize() {
   camera.updateProjectionMatrix();
 }
 window.addEventListener("resize", resize);
-renderer.setAnimationLoop(() => renderer.render(scene, camera));
+renderer.setAnimationLoop(() => { stepPlayback(); renderer.render(scene, camera); });
 
 async function main() {
   const robot = await api("/api/robot");
@@ -324,6 +360,7 @@ async function main() {
   buildArm(robot, robot.frames);
   buildPendant(robot);
   applyGeometry(robot);
+  if (robot.trajectory_samples > 0) await loadPlayback();
   window.jointspace.ready = true;
 }
 
@@ -346,6 +383,9 @@ window.jointspace = {
     const r = renderer.domElement.getBoundingClientRect();
     return [r.left + ((v.x + 1) / 2) * r.width, r.top + ((1 - v.y) / 2) * r.height];
   },
+  showSample: (i) => showSample(i),           // draw trajectory sample i; -> its tool pose
+  play: (on = true) => setPlaying(on),
+  playbackIndex: () => playback.index,
   showFrames: (on) => { framesGroup.visible = on; $("frames-toggle").checked = on; },
 };
 main().catch((error) => { console.error(error); $("robot-info").textContent = `error: ${error.message}`; });
