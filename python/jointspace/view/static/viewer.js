@@ -75,6 +75,22 @@ function placeCylinder(mesh, a, b, r) {
   mesh.scale.set(r, length, r);
 }
 
+// A frame as three solid rods drawn over the arm: x red, y green, z blue.
+const axisMaterials = [0xff3030, 0x30e030, 0x3070ff].map(
+  (color) => new THREE.MeshBasicMaterial({ color, depthTest: false, transparent: true, opacity: 0.95 }),
+);
+function triad(length, radius) {
+  const group = new THREE.Group();
+  const directions = [new THREE.Vector3(1, 0, 0), new THREE.Vector3(0, 1, 0), new THREE.Vector3(0, 0, 1)];
+  directions.forEach((d, k) => {
+    const rod = new THREE.Mesh(unitCylinder, axisMaterials[k]);
+    placeCylinder(rod, new THREE.Vector3(), d.clone().multiplyScalar(length), radius);
+    rod.renderOrder = 10;
+    group.add(rod);
+  });
+  return group;
+}
+
 function buildArm(robot, frames) {
   // Size from the drawn arm: the sum of the distances between consecutive frame origins.
   let reach = 0;
@@ -96,8 +112,8 @@ function buildArm(robot, frames) {
   toolMarker = new THREE.Mesh(new THREE.SphereGeometry(1, 24, 16), toolMaterial);
   arm.add(toolMarker);
   axes = [];
-  for (let i = 0; i <= frames.length; i++) {
-    const a = new THREE.AxesHelper(0.12 * scale); // x red, y green, z blue
+  for (let i = 0; i <= frames.length; i++) { // frames 0..n and the tool
+    const a = triad(0.14 * scale, 0.006 * scale);
     a.matrixAutoUpdate = false;
     axes.push(a);
     framesGroup.add(a);
