@@ -54,7 +54,9 @@ class Page:
 
     def __init__(self, browser, url: str) -> None:
         self.errors: list[str] = []
+        self.requests: list[str] = []
         self.page = browser.new_page(viewport={"width": 1200, "height": 800})
+        self.page.on("request", lambda r: self.requests.append(r.url))
         self.page.on("console", lambda m: m.type == "error" and self.errors.append(m.text))
         self.page.on("pageerror", lambda e: self.errors.append(str(e)))
         self.page.goto(url)
@@ -77,7 +79,7 @@ def wrapped(a, b):
     return np.angle(np.exp(1j * (np.asarray(a) - np.asarray(b))))
 
 
-def test_page_loads_without_console_errors_and_draws_the_arm(page, puma):
+def test_page_loads_without_console_errors_and_draws_the_arm(page, puma, server):
     page.js("() => window.jointspace.showFrames(true)")
     page.page.wait_for_timeout(200)
     page.page.screenshot(path=str(SHOT))
@@ -88,6 +90,8 @@ def test_page_loads_without_console_errors_and_draws_the_arm(page, puma):
     # The arm (and the grid) cover part of the middle, not all of it.
     assert 0.01 < differs.mean() < 0.9
     assert page.page.title() == "jointspace view: puma560"
+    # offline: every request went to the viewer's own server (no CDN)
+    assert page.requests and all(url.startswith(server.url) for url in page.requests), page.requests
     assert page.js("() => window.jointspace.getJoints()") == puma.configuration("qn").tolist()
     assert page.errors == []
 
@@ -98,6 +102,21 @@ def _png_pixels(png: bytes) -> np.ndarray:
     from PIL import Image
 
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+
+
+def test_the_frames_toggle_draws_the_link_frames(page):
+    canvas = page.page.locator("#scene canvas")
+    before = _png_pixels(canvas.screenshot()).astype(int)
+    page.page.locator("#frames-toggle").check()
+    page.page.wait_for_timeout(200)
+    after = _png_pixels(canvas.screenshot()).astype(int)
+    changed = np.abs(after - before).sum(axis=2) > 30
+    red = (after[..., 0] > 200) & (after[..., 1] < 90) & (after[..., 2] < 90)
+    assert changed.mean() > 0.001 and (red & changed).sum() > 50  # the x axes (red) appeared
+    page.page.locator("#frames-toggle").uncheck()
+    page.page.wait_for_timeout(200)
+    hidden = _png_pixels(canvas.screenshot()).astype(int)
+    assert (np.abs(hidden - before).sum(axis=2) > 30).mean() < 1e-4  # back as before
 
 
 def test_set_joints_reports_the_core_fk(page, puma):
