@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 import jointspace as js
-from conftest import peer, random_q
+from conftest import PEERS_REQUIRED, peer, random_q
 from jointspace.view import ViewServer, show
 
 sync_api = peer("playwright.sync_api")
@@ -43,6 +43,11 @@ def server(puma):
 
 @pytest.fixture(scope="module")
 def browser():
+    if not Path(CHROMIUM).exists():
+        message = f"no Chromium at {CHROMIUM} (apt-get install chromium, or set JOINTSPACE_CHROMIUM)"
+        if PEERS_REQUIRED:
+            pytest.fail(message, pytrace=False)
+        pytest.skip(message)
     with sync_api.sync_playwright() as playwright:
         chromium = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
         yield chromium
