@@ -348,3 +348,11 @@ def test_a_trajectory_plays_back(browser, puma):
         page.page.screenshot(path="/tmp/view-shot-playback.png")
         assert page.errors == []
         page.page.close()
+
+
+def test_a_pose_reachable_only_outside_the_limits_says_so(server, puma):
+    q = np.array([0.0, -2.0, 1.5, 0.0, 0.0, 0.0])  # joint 2 at -115 deg, below its -45 deg limit
+    status, data = _request(server, "POST", "/api/ik", {"T": puma.fk(q).tolist(), "q0": [0.0] * 6})
+    result = json.loads(data)
+    assert status == 200 and result["solutions"] == []
+    assert result["message"] == "no solution: solutions exist, but none inside the joint limits"
