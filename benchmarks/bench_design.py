@@ -22,6 +22,8 @@ from jointspace import design
 
 try:
     import pinocchio as pin
+
+    from bench_dynamics import pinocchio_twin
 except ImportError:  # pragma: no cover
     pin = None
 
@@ -33,22 +35,6 @@ def median_time(f, repeats: int = 5) -> float:
         f()
         times.append(time.perf_counter() - start)
     return float(np.median(times))
-
-
-def pinocchio_twin(robot: js.Robot):
-    model = pin.Model()
-    ids: list[int] = []
-    for i, (parent, kind, placement, mass, com, inertia) in enumerate(robot._joint_frames()):
-        X = pin.SE3(np.array(placement).reshape(4, 4))
-        if parent < 0:
-            X = pin.SE3(robot.base) * X
-        joint = pin.JointModelRZ() if kind == "revolute" else pin.JointModelPZ()
-        jid = model.addJoint(0 if parent < 0 else ids[parent], joint, X, f"j{i}")
-        model.appendBodyToJoint(
-            jid, pin.Inertia(mass, np.array(com), np.array(inertia).reshape(3, 3)), pin.SE3.Identity()
-        )
-        ids.append(jid)
-    return model
 
 
 def workspace_throughput(samples: int = 1_000_000, peer_samples: int = 100_000, voxel: float = 0.05) -> None:
