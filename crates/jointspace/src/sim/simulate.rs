@@ -33,7 +33,7 @@
 //!    every stage; with L_a > 0 it is advanced once per plant step by the exact solution of the
 //!    circuit with v and θ̇_m held (stable when L_a / r_a ≪ dt), and that new current drives the
 //!    mechanics over the step (a first-order splitting of the electrical and mechanical parts).
-//! 4. **Plant.** q̈ = [`forward_dynamics`] (ABA) with friction and armature on (the drives' own
+//! 4. **Plant.** q̈ = [`forward_dynamics`](crate::dynamics::forward_dynamics) (ABA) with friction and armature on (the drives' own
 //!    when the model came from [`Model::with_drives`]), τ + the joint disturbances + τ_c, and a
 //!    tool wrench disturbance converted to [`DynamicsOptions::wrench`]'s convention.
 //! 5. **Integration.** RK4 or semi-implicit Euler; disturbances are drawn at the start of each
@@ -59,9 +59,8 @@ use super::reference::ReferenceEval;
 use crate::control::{Controller, Sensed};
 use crate::data::Data;
 use crate::drives::{Gaussian, SampleHold};
-use crate::dynamics::{
-    DynamicsOptions, DynamicsWorkspace, ForwardMethod, forward_dynamics, kinetic_energy, potential_energy,
-};
+use crate::dynamics::aba::forward_dynamics_checked_state;
+use crate::dynamics::{DynamicsOptions, DynamicsWorkspace, ForwardMethod, kinetic_energy, potential_energy};
 use crate::error::{Error, Result, check_vector, joint_label};
 use crate::kinematics::forward_kinematics;
 use crate::model::Model;
@@ -768,7 +767,8 @@ impl<'a> Loop<'a> {
             friction: true,
             armature: true,
         };
-        let qdd = forward_dynamics(
+        // q and q̇ passed check_state above: the entry point that does not check them again
+        let qdd = forward_dynamics_checked_state(
             self.plant,
             &mut self.ws,
             q,
