@@ -8,7 +8,8 @@
 use nalgebra::DVector;
 
 use super::{Controller, Reference, Sensed};
-use crate::dynamics::{DynamicsOptions, DynamicsWorkspace, gravity, inverse_dynamics};
+use crate::dynamics::rnea::inverse_dynamics_checked_state;
+use crate::dynamics::{DynamicsOptions, DynamicsWorkspace, gravity};
 use crate::error::{Error, Result, check_finite, check_vector, joint_label};
 use crate::model::Model;
 
@@ -611,7 +612,8 @@ impl Controller for ComputedTorque {
             *s += a;
         }
         // τ = M̂ τ′ + V̂ + Ĝ + F̂ in one Newton–Euler pass (Craig Fig. 10.5)
-        let t = inverse_dynamics(&self.model, &mut self.ws, q, qd, &self.servo, &self.options)?;
+        // q, q̇ passed check_io above and ws is the controller's own: not checked again
+        let t = inverse_dynamics_checked_state(&self.model, &mut self.ws, q, qd, &self.servo, &self.options)?;
         tau.copy_from_slice(t.as_slice());
         Ok(())
     }
