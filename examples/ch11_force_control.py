@@ -38,7 +38,7 @@ law = control.HybridPositionForce(puma, task, kp=400, kv=40, kpf=1.0, kvf=190.0,
 q0 = puma.ik(circle.sample(0.0)[0], q0=js.models.puma560().configuration("qn")).q
 result = sim.simulate(
     puma, law, circle, 6.5, dt=1e-4, control_dt=1e-3, q0=q0, surfaces=[window],
-    wrench_sensor=sim.WrenchSensor(noise=0.05, cutoff_hz=200.0),
+    wrench_sensor=sim.WrenchSensor(noise=[0.05] * 3 + [0.002] * 3, cutoff_hz=200.0),  # N, N·m
     wrench_reference=([0.0, 0.3], [np.zeros(6), [10, 0, 0, 0, 0, 0]]),  # ramp to 10 N into the glass
 )  # fmt: skip
 after = result.t > 1.0

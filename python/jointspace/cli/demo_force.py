@@ -61,7 +61,7 @@ def wipe_window(stiffness: float = 1e4, friction: float = 0.3, control_dt: float
         control_dt=control_dt,
         q0=q0,
         surfaces=[window],
-        wrench_sensor=sim.WrenchSensor(noise=0.05, cutoff_hz=200.0),
+        wrench_sensor=sim.WrenchSensor(noise=[0.05] * 3 + [0.002] * 3, cutoff_hz=200.0),
         wrench_reference=([0.0, 0.3], [np.zeros(6), [PRESS, 0, 0, 0, 0, 0]]),
         log_every=10,
     )
@@ -90,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
     print("natural constraints:    " + ", ".join(w.task.natural()))
     print("artificial constraints: " + ", ".join(w.task.artificial()))
     print(f"press {PRESS:g} N while wiping a circle of radius {RADIUS * 1e3:g} mm in {LAP:g} s;")
-    print("control every 1 ms with a wrench sensor (noise 0.05 N, 200 Hz filter)")
+    print("control every 1 ms with a wrench sensor (noise 0.05 N and 2 mN·m, 200 Hz filter)")
     print(f"after {SETTLE:g} s: mean normal force {w.mean_force:.3f} N, steady-state force error")
     print(f"  {w.mean_force - PRESS:+.3f} N, RMS {w.force_error:.3f} N ({100 * w.force_error / PRESS:.2f} %)")
     print(f"largest path error along the glass: {w.path_error * 1e3:.3f} mm")

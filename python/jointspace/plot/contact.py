@@ -21,17 +21,25 @@ def plane_axes(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def draw_forces(ax: Any, result: Any) -> None:
-    """The force panel: |f| of each contact point (solid), the sensor's |f| (thin) and the
-    command |f_d| (dashed), N."""
+    """The force panel, N: with a force command, each contact point's force, the sensor's and
+    the command along the command's direction (friction across it is left out); without one,
+    their magnitudes."""
     t = np.asarray(result.t)
     names = list(result.contact_points) or [f"point {k + 1}" for k in range(result.contact_force.shape[1])]
+    commanded = np.asarray(result.wrench_ref[:, :3])
+    strengths = np.linalg.norm(commanded, axis=1)
+    if np.any(strengths > 0):
+        u = commanded[int(np.argmax(strengths))] / strengths.max()
+        along, label = (lambda f: np.asarray(f) @ u), "force along the command (N)"
+    else:
+        along, label = (lambda f: np.linalg.norm(f, axis=-1)), "|f| on the surface (N)"
     for k, name in enumerate(names):
-        ax.plot(t, np.linalg.norm(result.contact_force[:, k], axis=1), label=f"contact at {name}")
+        ax.plot(t, along(result.contact_force[:, k]), label=f"contact at {name}")
     if np.any(result.wrench != 0):
-        ax.plot(t, np.linalg.norm(result.wrench[:, :3], axis=1), color="0.45", linewidth=0.7, label="sensed")
-    if np.any(result.wrench_ref != 0):
-        ax.plot(t, np.linalg.norm(result.wrench_ref[:, :3], axis=1), "k--", linewidth=1.0, label="command")
-    ax.set_ylabel("|f| on the surface (N)")
+        ax.plot(t, along(result.wrench[:, :3]), color="0.45", linewidth=0.7, label="sensed")
+    if np.any(strengths > 0):
+        ax.plot(t, along(commanded), "k--", linewidth=1.0, label="command")
+    ax.set_ylabel(label)
     ax.legend(loc="lower right", fontsize=8)
 
 
